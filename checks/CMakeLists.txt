@@ -1,0 +1,11 @@
+# Analytical checks: each a named function with a closed-form or brute-force answer.
+file(GLOB_RECURSE check_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(check_srcs)
+  add_library(rlrepro_checks STATIC ${check_srcs})
+  target_link_libraries(rlrepro_checks PUBLIC rlrepro_flags rlrepro_core)
+  foreach(m tabular nn dist replay algos stats)
+    if(TARGET rlrepro_${m})
+      target_link_libraries(rlrepro_checks PUBLIC rlrepro_${m})
+    endif()
+  endforeach()
+endif()

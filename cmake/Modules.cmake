@@ -1,0 +1,39 @@
+# One static library per folder of impl/ (impl/core -> rlrepro_core, ...). Sources are globbed so
+# that adding a file needs no CMake edit; CONFIGURE_DEPENDS re-globs on every build.
+function(rlrepro_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(rlrepro_${name} STATIC ${srcs})
+  target_link_libraries(rlrepro_${name} PUBLIC rlrepro_flags ${ARG_DEPS})
+endfunction()
+
+# One GoogleTest binary per folder of tests/ (tests/nn -> test_nn). LABELS lets ctest select
+# groups: `unit` runs in seconds, `learning` trains agents for up to a couple of minutes.
+function(rlrepro_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_executable(test_${name} ${srcs})
+  target_link_libraries(test_${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(test_${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+               ENVIRONMENT "RLREPRO_SOURCE_DIR=${CMAKE_SOURCE_DIR};RLREPRO_BINARY=$<TARGET_FILE:rlrepro>"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Every subfolder that has a CMakeLists.txt takes part; a module in progress adds one when it compiles.
+function(rlrepro_add_subdirs)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()

@@ -1,0 +1,1 @@
+rlrepro_add_subdirs()

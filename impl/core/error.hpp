@@ -1,0 +1,27 @@
+#pragma once
+// One exception type for every user-facing error, and a tiny string builder so messages can name
+// the offending field, step or file without pulling in a formatting library (GCC 12 lacks <format>).
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace rlrepro {
+
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <typename... Args>
+std::string cat(const Args&... args) {
+  std::ostringstream out;
+  out.precision(17);
+  (out << ... << args);
+  return out.str();
+}
+
+template <typename... Args>
+[[noreturn]] void fail(const Args&... args) {
+  throw Error(cat(args...));
+}
+
+}  // namespace rlrepro

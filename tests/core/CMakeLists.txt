@@ -1,0 +1,1 @@
+rlrepro_gtest(core LIBS rlrepro_core rlrepro_envs)
