@@ -40,6 +40,8 @@ Space Space::discrete(int n) {
   return s;
 }
 
+Image Env::render(int, int) { fail("environment ", name(), " cannot render"); }
+
 double EnvOptions::get(const std::string& key, double fallback) const {
   auto it = values_.find(key);
   used_[key] = true;

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "core/image.hpp"
+
 namespace rlrepro {
 
 using Vec = Eigen::VectorXd;
@@ -80,6 +82,12 @@ class Env {
   virtual int episode_step() const = 0;
   // The MJCF text the env loaded; empty for envs that are not MuJoCo models.
   virtual std::string model_xml() const { return {}; }
+  // An RGB frame of the current state; envs that cannot draw throw an Error saying so.
+  virtual Image render(int width, int height);
+  // For `env bench`: the rate (env steps per second) of the bare simulator doing one env step's
+  // work on this env's model (MuJoCo: frame_skip raw mj_step calls), timed over `steps` steps.
+  // Negative when the env has no separate simulator to compare with.
+  virtual double bench_raw_steps_per_s(int /*steps*/) { return -1.0; }
 };
 
 }  // namespace rlrepro
