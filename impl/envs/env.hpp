@@ -88,6 +88,10 @@ class Env {
   // work on this env's model (MuJoCo: frame_skip raw mj_step calls), timed over `steps` steps.
   // Negative when the env has no separate simulator to compare with.
   virtual double bench_raw_steps_per_s(int /*steps*/) { return -1.0; }
+  // Everything needed to continue the current episode bit-identically (simulator state, the env's
+  // generator, counters), as an opaque blob: training checkpoints may fall mid-episode.
+  virtual std::string save_state() const = 0;
+  virtual void load_state(const std::string& bytes) = 0;
 };
 
 }  // namespace rlrepro
