@@ -3,8 +3,14 @@
 function(rlrepro_module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  add_library(rlrepro_${name} STATIC ${srcs})
-  target_link_libraries(rlrepro_${name} PUBLIC rlrepro_flags ${ARG_DEPS})
+  if(srcs)
+    add_library(rlrepro_${name} STATIC ${srcs})
+    target_link_libraries(rlrepro_${name} PUBLIC rlrepro_flags ${ARG_DEPS})
+  else()
+    # Header-only so far (a module being written).
+    add_library(rlrepro_${name} INTERFACE)
+    target_link_libraries(rlrepro_${name} INTERFACE rlrepro_flags ${ARG_DEPS})
+  endif()
 endfunction()
 
 # One GoogleTest binary per folder of tests/ (tests/nn -> test_nn). LABELS lets ctest select

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rlrepro {
 
@@ -17,6 +18,15 @@ std::string cat(const Args&... args) {
   out.precision(17);
   (out << ... << args);
   return out.str();
+}
+
+inline std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i) out += sep;
+    out += items[i];
+  }
+  return out;
 }
 
 template <typename... Args>

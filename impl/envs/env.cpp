@@ -49,10 +49,10 @@ double EnvOptions::get(const std::string& key, double fallback) const {
 }
 
 void EnvOptions::check_all_used(const std::string& env_name) const {
-  std::string unknown;
+  std::vector<std::string> unknown;
   for (const auto& [k, v] : values_)
-    if (!used_.count(k)) unknown += (unknown.empty() ? "" : ", ") + k;
-  if (!unknown.empty()) fail("environment ", env_name, " has no option(s): ", unknown);
+    if (!used_.count(k)) unknown.push_back(k);
+  if (!unknown.empty()) fail("environment ", env_name, " has no option(s): ", join(unknown));
 }
 
 }  // namespace rlrepro

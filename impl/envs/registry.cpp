@@ -34,9 +34,8 @@ std::vector<std::string> env_names() {
 std::unique_ptr<Env> make_env(const std::string& name, const EnvOptions& opts) {
   const EnvEntry* e = env_registry().find(name);
   if (!e) {
-    std::string known;
-    for (const auto& n : env_names()) known += (known.empty() ? "" : ", ") + n;
-    fail("unknown environment '", name, "'; known: ", known.empty() ? "(none)" : known);
+    const auto names = env_names();
+    fail("unknown environment '", name, "'; known: ", names.empty() ? std::string("(none)") : join(names));
   }
   return e->make(opts);
 }

@@ -1,0 +1,107 @@
+#include "core/param_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+
+namespace rlrepro {
+namespace {
+
+struct Hyper {
+  double lr = 3e-4;
+  int64_t steps = 1000;
+  int batch = 256;
+  bool auto_alpha = true;
+  std::string variant = "v2";
+  std::vector<int> hidden{256, 256};
+};
+
+ParamSet bind(Hyper& h) {
+  ParamSet p("sac");
+  p.add("lr", &h.lr, "learning rate");
+  p.add("steps", &h.steps, "env steps");
+  p.add("batch", &h.batch, "batch size");
+  p.add("auto_alpha", &h.auto_alpha, "tune the temperature");
+  p.add("variant", &h.variant, "v1 or v2");
+  p.add("hidden", &h.hidden, "hidden sizes");
+  return p;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParamSet, CommandLineAssignmentsParseByType) {
+  Hyper h;
+  ParamSet p = bind(h);
+  p.set_assignment("lr=1e-3");
+  p.set_assignment("steps=1e6");
+  p.set_assignment("batch=100");
+  p.set_assignment("auto_alpha=false");
+  p.set_assignment("variant=v1");
+  p.set_assignment("hidden=64,64,32");
+  EXPECT_DOUBLE_EQ(h.lr, 1e-3);
+  EXPECT_EQ(h.steps, 1000000);
+  EXPECT_EQ(h.batch, 100);
+  EXPECT_FALSE(h.auto_alpha);
+  EXPECT_EQ(h.variant, "v1");
+  EXPECT_EQ(h.hidden, (std::vector<int>{64, 64, 32}));
+}
+
+TEST(ParamSet, UnknownKeyNamesItAndSuggests) {
+  Hyper h;
+  ParamSet p = bind(h);
+  const std::string msg = error_of([&] { p.set_assignment("lrr=0.1"); });
+  EXPECT_NE(msg.find("unknown parameter 'lrr'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'lr'"), std::string::npos) << msg;
+}
+
+TEST(ParamSet, WrongTypeNamesKeyAndValue) {
+  Hyper h;
+  ParamSet p = bind(h);
+  EXPECT_NE(error_of([&] { p.set("batch", "big"); }).find("'batch' must be an integer, got 'big'"), std::string::npos);
+  EXPECT_NE(error_of([&] { p.set("batch", "2.5"); }).find("'batch'"), std::string::npos);
+  EXPECT_NE(error_of([&] { p.set("auto_alpha", "yes"); }).find("true or false"), std::string::npos);
+  EXPECT_NE(error_of([&] { p.set("hidden", "64,x"); }).find("'hidden'"), std::string::npos);
+  EXPECT_EQ(h.batch, 256);  // a rejected value leaves the default in place
+}
+
+TEST(ParamSet, TomlAppliesAndReportsLineOfBadKey) {
+  Hyper h;
+  ParamSet p = bind(h);
+  p.apply_toml_text("lr = 0.01\nhidden = [32, 32]\nauto_alpha = false\nsteps = 5000\n", "a.toml");
+  EXPECT_DOUBLE_EQ(h.lr, 0.01);
+  EXPECT_EQ(h.hidden, (std::vector<int>{32, 32}));
+  EXPECT_FALSE(h.auto_alpha);
+  EXPECT_EQ(h.steps, 5000);
+  const std::string unknown = error_of([&] { p.apply_toml_text("lr = 0.01\n\ntau = 0.5\n", "b.toml"); });
+  EXPECT_NE(unknown.find("b.toml:3"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("'tau'"), std::string::npos) << unknown;
+  const std::string typed = error_of([&] { p.apply_toml_text("batch = \"many\"\n", "c.toml"); });
+  EXPECT_NE(typed.find("c.toml:1"), std::string::npos) << typed;
+  EXPECT_NE(typed.find("'batch' must be an integer"), std::string::npos) << typed;
+  const std::string syntax = error_of([&] { p.apply_toml_text("lr = = 3\n", "d.toml"); });
+  EXPECT_NE(syntax.find("d.toml:1"), std::string::npos) << syntax;
+}
+
+TEST(ParamSet, JsonRoundTrip) {
+  Hyper a;
+  ParamSet pa = bind(a);
+  pa.set_assignment("lr=0.125");
+  pa.set_assignment("hidden=8,4");
+  pa.set_assignment("variant=v1");
+  Hyper b;
+  ParamSet pb = bind(b);
+  pb.apply_json(pa.to_json(), "config.json");
+  EXPECT_EQ(pb.to_json(), pa.to_json());
+  EXPECT_DOUBLE_EQ(b.lr, 0.125);
+  EXPECT_EQ(b.hidden, (std::vector<int>{8, 4}));
+}
+
+}  // namespace
+}  // namespace rlrepro
