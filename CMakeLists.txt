@@ -40,6 +40,11 @@ find_package(Threads REQUIRED)
 # Flags every target of the project shares; recorded verbatim in build info (provenance).
 add_library(rlrepro_flags INTERFACE)
 target_compile_options(rlrepro_flags INTERFACE -Wall -Wextra)
+# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics (the _mm512_undefined_*
+# idiom; GCC bug 105593, fixed in GCC 13) wherever Eigen vectorises with -march=native.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(rlrepro_flags INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(RLREPRO_WERROR)
   target_compile_options(rlrepro_flags INTERFACE -Werror)
 endif()

@@ -1,8 +1,19 @@
 # One static library per folder of impl/ (impl/core -> rlrepro_core, ...). Sources are globbed so
 # that adding a file needs no CMake edit; CONFIGURE_DEPENDS re-globs on every build.
+# Dependencies on other rlrepro modules are linked only when that module exists (the tree grows one
+# module at a time); external targets are linked as given.
 function(rlrepro_module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  set(deps)
+  foreach(d ${ARG_DEPS})
+    if(d MATCHES "^rlrepro_")
+      list(APPEND deps $<TARGET_NAME_IF_EXISTS:${d}>)
+    else()
+      list(APPEND deps ${d})
+    endif()
+  endforeach()
+  set(ARG_DEPS ${deps})
   if(srcs)
     add_library(rlrepro_${name} STATIC ${srcs})
     target_link_libraries(rlrepro_${name} PUBLIC rlrepro_flags ${ARG_DEPS})

@@ -1,0 +1,68 @@
+// rlrepro train: one training run into a run folder (see impl/train/trainer.hpp for its files).
+#include <iostream>
+
+#include "command_registry.hpp"
+#include "core/error.hpp"
+#include "train/trainer.hpp"
+
+namespace {
+
+struct TrainArgs {
+  rlrepro::TrainSpec spec;
+  std::string out;
+  bool resume = false;
+  bool quiet = false;
+  std::vector<std::string> env_opts;
+  int64_t stop_after_checkpoint_at = -1;
+};
+
+std::map<std::string, double> parse_env_options(const std::vector<std::string>& items) {
+  std::map<std::string, double> out;
+  for (const auto& kv : items) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) rlrepro::fail("--env-opt expects key=value, got '", kv, "'");
+    try {
+      size_t used = 0;
+      const std::string v = kv.substr(eq + 1);
+      out[kv.substr(0, eq)] = std::stod(v, &used);
+      if (used != v.size()) throw std::invalid_argument(v);
+    } catch (const std::logic_error&) {
+      rlrepro::fail("--env-opt ", kv.substr(0, eq), ": value must be a number, got '", kv.substr(eq + 1), "'");
+    }
+  }
+  return out;
+}
+
+rlrepro::cli::CommandRegistrar reg("", 20, [](CLI::App& app) {
+  auto a = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand("train", "Train one agent on one environment into a run folder");
+  cmd->add_option("--algo", a->spec.algo, "Algorithm name")->required();
+  cmd->add_option("--env", a->spec.env, "Environment name (rlrepro env list)")->required();
+  cmd->add_option("--seed", a->spec.seed, "Run seed")->default_val(0);
+  cmd->add_option("--steps", a->spec.steps, "Environment steps")->default_val(100000);
+  cmd->add_option("--out", a->out, "Run folder")->required();
+  cmd->add_option("--eval-every", a->spec.eval_every, "Evaluate every K env steps")->default_val(10000);
+  cmd->add_option("--eval-episodes", a->spec.eval_episodes, "Deterministic episodes per evaluation")->default_val(10);
+  cmd->add_option("--checkpoint-every", a->spec.checkpoint_every, "Checkpoint every M env steps (0: never)")
+      ->default_val(0);
+  cmd->add_option("--config", a->spec.config_file, "TOML file of algorithm parameters")->check(CLI::ExistingFile);
+  cmd->add_option("--set", a->spec.overrides, "Algorithm parameter key=value (repeatable)");
+  cmd->add_option("--env-opt", a->env_opts, "Environment option key=value (repeatable)");
+  cmd->add_flag("--resume", a->resume, "Continue from the folder's checkpoint (no-op when complete)");
+  cmd->add_flag("--quiet", a->quiet, "No progress output");
+  cmd->add_option("--stop-after-checkpoint-at", a->stop_after_checkpoint_at,
+                  "Testing aid: stop like a killed run right after the checkpoint at this step")
+      ->group("");
+  cmd->callback([a] {
+    a->spec.env_options = parse_env_options(a->env_opts);
+    rlrepro::TrainOptions opt;
+    opt.resume = a->resume;
+    opt.progress = a->quiet ? rlrepro::ProgressMode::Quiet : rlrepro::ProgressMode::Auto;
+    opt.stop_after_checkpoint_at = a->stop_after_checkpoint_at;
+    const auto r = rlrepro::train(a->spec, a->out, opt);
+    std::cout << r.to_json().dump() << "\n";
+    if (r.status == "diverged" || r.status == "failed") throw CLI::RuntimeError(3);
+  });
+});
+
+}  // namespace

@@ -1,0 +1,345 @@
+#include "train/trainer.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "algos/agent.hpp"
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "envs/registry.hpp"
+#include "train/algo_registry.hpp"
+#include "train/progress.hpp"
+#include "train/random_agent.hpp"
+
+namespace rlrepro {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+json TrainSpec::to_json() const {
+  return {{"algo", algo},
+          {"env", env},
+          {"seed", seed},
+          {"steps", steps},
+          {"eval_every", eval_every},
+          {"eval_episodes", eval_episodes},
+          {"checkpoint_every", checkpoint_every},
+          {"env_options", env_options},
+          {"config_file", config_file},
+          {"overrides", overrides}};
+}
+
+TrainSpec TrainSpec::from_json(const json& j) {
+  TrainSpec s;
+  s.algo = j.at("algo").get<std::string>();
+  s.env = j.at("env").get<std::string>();
+  s.seed = j.at("seed").get<uint64_t>();
+  s.steps = j.at("steps").get<int64_t>();
+  s.eval_every = j.at("eval_every").get<int64_t>();
+  s.eval_episodes = j.at("eval_episodes").get<int>();
+  s.checkpoint_every = j.at("checkpoint_every").get<int64_t>();
+  s.env_options = j.at("env_options").get<std::map<std::string, double>>();
+  s.config_file = j.at("config_file").get<std::string>();
+  s.overrides = j.at("overrides").get<std::vector<std::string>>();
+  return s;
+}
+
+json TrainResult::to_json() const {
+  return {{"status", status},
+          {"env_steps", env_steps},
+          {"final_eval_return", final_eval_return},
+          {"wall_s", wall_s},
+          {"message", message}};
+}
+
+namespace {
+
+std::unique_ptr<AgentConfig> configure(const TrainSpec& spec) {
+  const AlgoEntry& algo = find_algo(spec.algo);
+  auto config = algo.make_config();
+  if (!spec.config_file.empty()) config->params().apply_toml_file(spec.config_file);
+  for (const auto& kv : spec.overrides) config->params().set_assignment(kv);
+  return config;
+}
+
+void validate(const TrainSpec& spec) {
+  if (spec.steps <= 0) fail("train: steps must be positive, got ", spec.steps);
+  if (spec.eval_every <= 0) fail("train: eval_every must be positive, got ", spec.eval_every);
+  if (spec.eval_episodes <= 0) fail("train: eval_episodes must be positive, got ", spec.eval_episodes);
+  if (spec.checkpoint_every < 0) fail("train: checkpoint_every must be >= 0, got ", spec.checkpoint_every);
+}
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+struct EvalStats {
+  double mean = 0, std = 0, min = 0, max = 0, length_mean = 0;
+};
+
+// Deterministic evaluation in a separate env instance; episode seeds depend only on the run seed
+// and the evaluation's index, so a resumed run evaluates exactly the same episodes.
+EvalStats evaluate(Agent& agent, Env& env, uint64_t run_seed, int64_t eval_index, int episodes) {
+  std::vector<double> returns;
+  double length_sum = 0;
+  Vec action;
+  for (int e = 0; e < episodes; ++e) {
+    Rng seeder(run_seed, 0xE7A1000000ULL + static_cast<uint64_t>(eval_index) * 1000 + e);
+    Vec obs = env.reset(seeder.next_u64());
+    double ret = 0;
+    int len = 0;
+    while (true) {
+      agent.act(obs, action, false);
+      if (!action.allFinite()) throw DivergenceError("evaluation action");
+      const StepResult r = env.step(action);
+      ret += r.reward;
+      ++len;
+      if (r.terminated || r.truncated) break;
+      obs = r.obs;
+    }
+    returns.push_back(ret);
+    length_sum += len;
+  }
+  EvalStats s;
+  double sum = 0;
+  for (double r : returns) sum += r;
+  s.mean = sum / episodes;
+  double ss = 0;
+  for (double r : returns) ss += (r - s.mean) * (r - s.mean);
+  s.std = std::sqrt(ss / episodes);  // population std, as the papers' evaluation scripts print it
+  s.min = *std::min_element(returns.begin(), returns.end());
+  s.max = *std::max_element(returns.begin(), returns.end());
+  s.length_mean = length_sum / episodes;
+  return s;
+}
+
+// The mutable state of the loop that is not inside the agent or the env; all of it is saved.
+struct LoopState {
+  int64_t step = 0;
+  int64_t eval_index = 0;
+  int64_t episodes = 0;
+  double episode_return = 0;
+  int64_t episode_length = 0;
+  double train_return_sum = 0;  // episodes finished since the last evaluation
+  int64_t train_return_count = 0;
+  double wall_before = 0;  // wall seconds spent in earlier sessions of this run
+  double last_eval_mean = std::nan("");
+  std::string curve;
+  std::string timing;
+};
+
+}  // namespace
+
+json resolved_algo_params(const TrainSpec& spec) { return configure(spec)->params().to_json(); }
+
+TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions& options) {
+  validate(spec);
+  const fs::path final_path = dir / "final.json";
+  const fs::path ckpt_path = dir / "checkpoint.bin";
+  const fs::path config_path = dir / "config.json";
+  const json spec_json = spec.to_json();
+
+  if (options.resume && fs::exists(final_path)) {
+    const json done = json::parse(read_file(final_path));
+    TrainResult r;
+    r.status = done.value("status", "complete");
+    r.env_steps = done.value("env_steps", int64_t{0});
+    r.final_eval_return = done.value("final_eval_return", 0.0);
+    r.wall_s = done.value("wall_s", 0.0);
+    r.message = "already complete";
+    return r;
+  }
+  if (fs::exists(config_path)) {
+    const json old = json::parse(read_file(config_path));
+    if (old.at("spec") != spec_json)
+      fail(dir.string(), " holds a run of a different spec; use another --out or delete it");
+    if (!options.resume && (fs::exists(ckpt_path) || fs::exists(final_path)))
+      fail(dir.string(), " already holds this run; pass --resume to continue it or delete the folder");
+  }
+  fs::create_directories(dir);
+
+  auto config = configure(spec);
+  const AlgoEntry& algo = find_algo(spec.algo);
+  EnvOptions env_opts(spec.env_options);
+  auto env = make_env(spec.env, env_opts);
+  auto eval_env = make_env(spec.env, EnvOptions(spec.env_options));
+
+  Rng root(spec.seed);
+  Rng explore_rng = root.derive(2);
+  const uint64_t agent_seed = root.derive(3).next_u64();
+  const uint64_t env_seed = root.derive(1).next_u64();
+  auto agent = algo.make(*config, env->observation_space(), env->action_space(), agent_seed);
+  Diagnostics diag(agent->diagnostic_names());
+
+  json config_json = {{"spec", spec_json},
+                      {"algo_params", config->params().to_json()},
+                      {"env",
+                       {{"observation_dim", env->observation_space().flat_dim()},
+                        {"action_dim", env->action_space().is_discrete() ? env->action_space().n
+                                                                         : env->action_space().flat_dim()},
+                        {"discrete_actions", env->action_space().is_discrete()},
+                        {"dt", env->dt()},
+                        {"max_episode_steps", env->max_episode_steps()}}},
+                      {"build", build_info_json()}};
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  config_json["host"] = host;
+  write_file_atomic(config_path, config_json.dump(2) + "\n");
+
+  std::string header = "env_step,eval_return_mean,eval_return_std,eval_return_min,eval_return_max,eval_length_mean,"
+                       "train_return_mean,train_episodes";
+  for (const auto& n : diag.names()) header += "," + n;
+  LoopState st;
+  st.curve = header + "\n";
+  st.timing = "env_step,wall_s,env_steps_per_s\n";
+
+  Vec obs;
+  if (options.resume && fs::exists(ckpt_path)) {
+    const ArchiveReader ck = ArchiveReader::open(ckpt_path);
+    if (ck.get_string("trainer.spec") != spec_json.dump())
+      fail(ckpt_path.string(), " belongs to a different spec");
+    agent->load(ck);
+    env->load_state(ck.get_bytes("trainer.env_state"));
+    explore_rng.set_state(get_rng_state(ck, "trainer.explore_rng"));
+    diag.load(ck, "trainer.diag");
+    st.step = ck.get_i64("trainer.step");
+    st.eval_index = ck.get_i64("trainer.eval_index");
+    st.episodes = ck.get_i64("trainer.episodes");
+    st.episode_return = ck.get_f64("trainer.episode_return");
+    st.episode_length = ck.get_i64("trainer.episode_length");
+    st.train_return_sum = ck.get_f64("trainer.train_return_sum");
+    st.train_return_count = ck.get_i64("trainer.train_return_count");
+    st.wall_before = ck.get_f64("trainer.wall_s");
+    st.last_eval_mean = ck.get_f64("trainer.last_eval_mean");
+    st.curve = ck.get_string("trainer.curve");
+    st.timing = ck.get_string("trainer.timing");
+    obs = Eigen::Map<const Vec>(ck.get_vector<double>("trainer.obs").data(),
+                                static_cast<Eigen::Index>(ck.shape("trainer.obs")[0]));
+    write_file_atomic(dir / "curve.csv", st.curve);
+    write_file_atomic(dir / "timing.csv", st.timing);
+  } else {
+    obs = env->reset(env_seed);
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto wall = [&] { return st.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const int64_t session_start_step = st.step;
+  Progress progress(spec.algo + " on " + spec.env + " seed " + std::to_string(spec.seed), spec.steps, st.step,
+                    options.progress, options.progress_interval_s);
+
+  auto write_final = [&](const TrainResult& r) {
+    json f = r.to_json();
+    f["train_episodes"] = st.episodes;
+    f["evaluations"] = st.eval_index;
+    write_file_atomic(final_path, f.dump(2) + "\n");
+  };
+
+  auto record_eval = [&] {
+    agent->evaluation_diagnostics(diag);
+    const EvalStats ev = evaluate(*agent, *eval_env, spec.seed, st.eval_index, spec.eval_episodes);
+    std::string row = std::to_string(st.step) + "," + fmt(ev.mean) + "," + fmt(ev.std) + "," + fmt(ev.min) + "," +
+                      fmt(ev.max) + "," + fmt(ev.length_mean) + "," +
+                      fmt(st.train_return_count ? st.train_return_sum / st.train_return_count : std::nan("")) + "," +
+                      std::to_string(st.train_return_count);
+    for (size_t i = 0; i < diag.names().size(); ++i) row += "," + fmt(diag.mean(static_cast<int>(i)));
+    st.curve += row + "\n";
+    const double w = wall();
+    const double rate = w > st.wall_before ? (st.step - session_start_step) / (w - st.wall_before) : 0.0;
+    st.timing += std::to_string(st.step) + "," + fmt(w) + "," + fmt(rate) + "\n";
+    write_file_atomic(dir / "curve.csv", st.curve);
+    write_file_atomic(dir / "timing.csv", st.timing);
+    diag.reset();
+    st.train_return_sum = 0;
+    st.train_return_count = 0;
+    st.last_eval_mean = ev.mean;
+    ++st.eval_index;
+    progress.evaluation(st.step, ev.mean, ev.std);
+  };
+
+  auto write_checkpoint = [&] {
+    ArchiveWriter w;
+    w.put_string("trainer.spec", spec_json.dump());
+    agent->save(w);
+    w.put_bytes("trainer.env_state", env->save_state().data(), env->save_state().size());
+    put_rng_state(w, "trainer.explore_rng", explore_rng.state());
+    diag.save(w, "trainer.diag");
+    w.put_i64("trainer.step", st.step);
+    w.put_i64("trainer.eval_index", st.eval_index);
+    w.put_i64("trainer.episodes", st.episodes);
+    w.put_f64("trainer.episode_return", st.episode_return);
+    w.put_i64("trainer.episode_length", st.episode_length);
+    w.put_f64("trainer.train_return_sum", st.train_return_sum);
+    w.put_i64("trainer.train_return_count", st.train_return_count);
+    w.put_f64("trainer.wall_s", wall());
+    w.put_f64("trainer.last_eval_mean", st.last_eval_mean);
+    w.put_string("trainer.curve", st.curve);
+    w.put_string("trainer.timing", st.timing);
+    w.put_array("trainer.obs", obs.data(), {static_cast<int64_t>(obs.size())});
+    w.write(ckpt_path);
+  };
+
+  TrainResult result;
+  try {
+    if (st.step == 0 && st.eval_index == 0) record_eval();
+    Vec action;
+    while (st.step < spec.steps) {
+      if (st.step < agent->random_start_steps()) {
+        sample_uniform_action(env->action_space(), explore_rng, action);
+      } else {
+        agent->act(obs, action, true);
+        if (!action.allFinite()) throw DivergenceError("action");
+      }
+      const StepResult r = env->step(action);
+      agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
+      ++st.step;
+      agent->update(st.step, diag);
+      st.episode_return += r.reward;
+      ++st.episode_length;
+      if (r.terminated || r.truncated) {
+        st.train_return_sum += st.episode_return;
+        ++st.train_return_count;
+        ++st.episodes;
+        st.episode_return = 0;
+        st.episode_length = 0;
+        obs = env->reset();
+      } else {
+        obs = r.obs;
+      }
+      if (st.step % spec.eval_every == 0 || st.step == spec.steps) record_eval();
+      if (spec.checkpoint_every > 0 && st.step % spec.checkpoint_every == 0 && st.step < spec.steps) {
+        write_checkpoint();
+        if (st.step == options.stop_after_checkpoint_at) {
+          result.status = "interrupted";
+          result.env_steps = st.step;
+          result.wall_s = wall();
+          progress.finish(result.status, st.step);
+          return result;  // as if killed: no final.json
+        }
+      }
+      progress.tick(st.step);
+    }
+    result.status = "complete";
+  } catch (const DivergenceError& e) {
+    result.status = "diverged";
+    result.message = cat("step ", st.step, ": ", e.what());
+  } catch (const Error& e) {
+    result.status = "failed";
+    result.message = cat("step ", st.step, ": ", e.what());
+  }
+  result.env_steps = st.step;
+  result.final_eval_return = st.last_eval_mean;
+  result.wall_s = wall();
+  write_final(result);
+  if (result.status == "complete" && fs::exists(ckpt_path)) fs::remove(ckpt_path);
+  progress.finish(result.status, st.step);
+  return result;
+}
+
+}  // namespace rlrepro

@@ -1,0 +1,60 @@
+#pragma once
+// One training run: a pure function of (spec, binary). It writes into its run folder
+//   config.json  the spec, every hyperparameter, provenance (commit, compiler, flags, versions)
+//   curve.csv    one row per evaluation: returns and the agent's diagnostics (deterministic:
+//                a resumed run reproduces it bit for bit)
+//   timing.csv   wall-clock figures per evaluation (kept apart because they never repeat)
+//   checkpoint.bin  everything needed to resume, every checkpoint_every steps (atomic)
+//   final.json   written last; a run is complete only when it exists
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rlrepro {
+
+struct TrainSpec {
+  std::string algo;
+  std::string env;
+  uint64_t seed = 0;
+  int64_t steps = 100000;
+  int64_t eval_every = 10000;    // the papers' schedule
+  int eval_episodes = 10;
+  int64_t checkpoint_every = 0;  // 0: only the run's own resume points are skipped
+  std::map<std::string, double> env_options;
+  std::string config_file;             // TOML of algorithm parameters, applied first
+  std::vector<std::string> overrides;  // "key=value", applied after the file
+
+  nlohmann::json to_json() const;
+  static TrainSpec from_json(const nlohmann::json& j);
+};
+
+enum class ProgressMode { Auto, Live, Lines, Quiet };
+
+struct TrainOptions {
+  bool resume = false;  // continue from checkpoint.bin when present; no-op when final.json exists
+  ProgressMode progress = ProgressMode::Auto;
+  double progress_interval_s = 30.0;  // plain-line mode
+  // For tests of resumption: stop (as if killed) right after writing the checkpoint at this step.
+  int64_t stop_after_checkpoint_at = -1;
+};
+
+struct TrainResult {
+  std::string status;  // complete | diverged | failed | interrupted
+  int64_t env_steps = 0;
+  double final_eval_return = 0.0;
+  double wall_s = 0.0;
+  std::string message;  // for diverged/failed: what happened, and at which step
+  nlohmann::json to_json() const;
+};
+
+TrainResult train(const TrainSpec& spec, const std::filesystem::path& run_dir, const TrainOptions& options = {});
+
+// The algorithm's full parameter set after the spec's file and overrides are applied (for
+// config.json, --dry-run listings and error checking before anything runs).
+nlohmann::json resolved_algo_params(const TrainSpec& spec);
+
+}  // namespace rlrepro

@@ -1,0 +1,1 @@
+rlrepro_gtest(train LIBS rlrepro_train)
