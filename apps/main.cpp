@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "core/cpu_cache.hpp"
 #include "core/error.hpp"
 
 namespace {
@@ -24,6 +25,8 @@ int depth(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any GEMM: sane Eigen blocking and a heap that does not thrash (see cpu_cache.hpp).
+  rlrepro::configure_eigen_caches();
   CLI::App app{"rlrepro: reproduce and validate published deep reinforcement learning results",
                "rlrepro"};
   app.require_subcommand(1);
