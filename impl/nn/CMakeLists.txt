@@ -1,0 +1,1 @@
+rlrepro_module(nn DEPS rlrepro_core)

@@ -1,0 +1,129 @@
+#include "nn/conv2d.hpp"
+
+#include "core/error.hpp"
+
+namespace rlrepro::nn {
+
+void Conv2dSpec::validate() const {
+  if (in_channels <= 0) fail("Conv2d: in_channels must be positive, got ", in_channels);
+  if (out_channels <= 0) fail("Conv2d: out_channels must be positive, got ", out_channels);
+  if (in_height <= 0 || in_width <= 0) fail("Conv2d: input height/width must be positive, got ", in_height, "x", in_width);
+  if (kernel <= 0) fail("Conv2d: kernel must be positive, got ", kernel);
+  if (stride <= 0) fail("Conv2d: stride must be positive, got ", stride);
+  if (padding < 0) fail("Conv2d: padding must be >= 0, got ", padding);
+  if (in_height + 2 * padding < kernel || in_width + 2 * padding < kernel)
+    fail("Conv2d: kernel ", kernel, " larger than the padded input ", in_height + 2 * padding, "x", in_width + 2 * padding);
+}
+
+template <typename T>
+void Conv2dScratch<T>::resize(const Conv2dSpec& spec, int max_batch) {
+  const Eigen::Index positions = Eigen::Index(spec.out_height()) * spec.out_width() * max_batch;
+  columns.setZero(spec.patch_size(), positions);
+  result.setZero(spec.out_channels, positions);
+  column_grads.setZero(spec.patch_size(), positions);
+}
+
+template <typename T>
+Conv2d<T>::Conv2d(const Conv2dSpec& spec) : spec_(spec) {
+  spec_.validate();
+}
+
+template <typename T>
+Conv2d<T>::Conv2d(const Conv2d& o)
+    : weight(o.weight), weight_grad(o.weight_grad), bias(o.bias), bias_grad(o.bias_grad), spec_(o.spec_) {}
+
+template <typename T>
+Conv2d<T>& Conv2d<T>::operator=(const Conv2d& o) {
+  if (this == &o) return *this;
+  spec_ = o.spec_;
+  bind(const_cast<T*>(o.weight.data()), const_cast<T*>(o.weight_grad.data()));
+  return *this;
+}
+
+template <typename T>
+void Conv2d<T>::bind(T* params, T* grads) {
+  const Eigen::Index oc = spec_.out_channels, patch = spec_.patch_size();
+  new (&weight) MatMap<T>(params, oc, patch);
+  new (&bias) VecMap<T>(params + oc * patch, oc);
+  new (&weight_grad) MatMap<T>(grads, oc, patch);
+  new (&bias_grad) VecMap<T>(grads + oc * patch, oc);
+}
+
+template <typename T>
+void Conv2d<T>::forward(const ConstMatRef<T>& x, MatRef<T> y, Conv2dScratch<T>& s) const {
+  const int C = spec_.in_channels, H = spec_.in_height, W = spec_.in_width, K = spec_.kernel;
+  const int S = spec_.stride, P = spec_.padding, OH = spec_.out_height(), OW = spec_.out_width();
+  const Eigen::Index batch = x.cols(), positions = Eigen::Index(OH) * OW;
+  if (x.rows() != spec_.input_size() || y.rows() != spec_.output_size() || y.cols() != batch)
+    fail("Conv2d::forward: input ", x.rows(), "x", batch, " / output ", y.rows(), "x", y.cols(), ", expected ",
+         spec_.input_size(), " / ", spec_.output_size(), " rows");
+  if (s.columns.cols() < positions * batch) fail("Conv2d::forward: scratch sized for fewer than ", batch, " samples");
+
+  // im2col: column b*OH*OW + oy*OW + ox holds the receptive field of that output position.
+  for (Eigen::Index b = 0; b < batch; ++b) {
+    const T* img = x.col(b).data();
+    for (int oy = 0; oy < OH; ++oy)
+      for (int ox = 0; ox < OW; ++ox) {
+        T* col = s.columns.col(b * positions + oy * OW + ox).data();
+        for (int c = 0; c < C; ++c)
+          for (int ky = 0; ky < K; ++ky) {
+            const int iy = oy * S - P + ky;
+            for (int kx = 0; kx < K; ++kx) {
+              const int ix = ox * S - P + kx;
+              *col++ = (iy >= 0 && iy < H && ix >= 0 && ix < W) ? img[(c * H + iy) * W + ix] : T(0);
+            }
+          }
+      }
+  }
+  auto result = s.result.leftCols(positions * batch);
+  result.noalias() = weight * s.columns.leftCols(positions * batch);
+  // result is channel x (sample, position); each output column wants (channel, position).
+  for (Eigen::Index b = 0; b < batch; ++b) {
+    MatMap<T> out(y.col(b).data(), positions, spec_.out_channels);
+    out = result.middleCols(b * positions, positions).transpose();
+    out.rowwise() += bias.transpose();
+  }
+}
+
+template <typename T>
+void Conv2d<T>::backward(const ConstMatRef<T>& dy, MatRef<T>* dx, Conv2dScratch<T>& s) {
+  const int C = spec_.in_channels, H = spec_.in_height, W = spec_.in_width, K = spec_.kernel;
+  const int S = spec_.stride, P = spec_.padding, OH = spec_.out_height(), OW = spec_.out_width();
+  const Eigen::Index batch = dy.cols(), positions = Eigen::Index(OH) * OW;
+  if (dy.rows() != spec_.output_size()) fail("Conv2d::backward: dy has ", dy.rows(), " rows, expected ", spec_.output_size());
+  auto dresult = s.result.leftCols(positions * batch);
+  for (Eigen::Index b = 0; b < batch; ++b)
+    dresult.middleCols(b * positions, positions) =
+        Eigen::Map<const Mat<T>>(dy.col(b).data(), positions, spec_.out_channels).transpose();
+  const auto columns = s.columns.leftCols(positions * batch);
+  weight_grad.noalias() += dresult * columns.transpose();
+  bias_grad += dresult.rowwise().sum();
+  if (!dx) return;
+
+  auto column_grads = s.column_grads.leftCols(positions * batch);
+  column_grads.noalias() = weight.transpose() * dresult;
+  dx->setZero();
+  // col2im: the transpose of im2col, so overlapping receptive fields add up.
+  for (Eigen::Index b = 0; b < batch; ++b) {
+    T* img = dx->col(b).data();
+    for (int oy = 0; oy < OH; ++oy)
+      for (int ox = 0; ox < OW; ++ox) {
+        const T* col = column_grads.col(b * positions + oy * OW + ox).data();
+        for (int c = 0; c < C; ++c)
+          for (int ky = 0; ky < K; ++ky) {
+            const int iy = oy * S - P + ky;
+            for (int kx = 0; kx < K; ++kx, ++col) {
+              const int ix = ox * S - P + kx;
+              if (iy >= 0 && iy < H && ix >= 0 && ix < W) img[(c * H + iy) * W + ix] += *col;
+            }
+          }
+      }
+  }
+}
+
+template class Conv2d<float>;
+template class Conv2d<double>;
+template struct Conv2dScratch<float>;
+template struct Conv2dScratch<double>;
+
+}  // namespace rlrepro::nn

@@ -1,0 +1,51 @@
+#include "nn/linear.hpp"
+
+#include "core/error.hpp"
+
+namespace rlrepro::nn {
+
+template <typename T>
+Linear<T>::Linear(int in_features, int out_features) : in_(in_features), out_(out_features) {
+  if (in_features <= 0 || out_features <= 0)
+    fail("Linear: in_features and out_features must be positive, got ", in_features, " and ", out_features);
+}
+
+template <typename T>
+Linear<T>::Linear(const Linear& o)
+    : weight(o.weight), weight_grad(o.weight_grad), bias(o.bias), bias_grad(o.bias_grad), in_(o.in_), out_(o.out_) {}
+
+template <typename T>
+Linear<T>& Linear<T>::operator=(const Linear& o) {
+  if (this == &o) return *this;
+  in_ = o.in_;
+  out_ = o.out_;
+  bind(const_cast<T*>(o.weight.data()), const_cast<T*>(o.weight_grad.data()));
+  return *this;
+}
+
+template <typename T>
+void Linear<T>::bind(T* params, T* grads) {
+  // Placement new is how Eigen documents re-pointing a Map.
+  new (&weight) MatMap<T>(params, out_, in_);
+  new (&bias) VecMap<T>(params + Eigen::Index(out_) * in_, out_);
+  new (&weight_grad) MatMap<T>(grads, out_, in_);
+  new (&bias_grad) VecMap<T>(grads + Eigen::Index(out_) * in_, out_);
+}
+
+template <typename T>
+void Linear<T>::forward(const ConstMatRef<T>& x, MatRef<T> y) const {
+  y.noalias() = weight * x;
+  y.colwise() += bias;
+}
+
+template <typename T>
+void Linear<T>::backward(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T>* dx) {
+  weight_grad.noalias() += dy * x.transpose();
+  bias_grad += dy.rowwise().sum();
+  if (dx) dx->noalias() = weight.transpose() * dy;
+}
+
+template class Linear<float>;
+template class Linear<double>;
+
+}  // namespace rlrepro::nn

@@ -1,0 +1,1 @@
+rlrepro_gtest(nn LIBS rlrepro_nn LABELS unit TIMEOUT 120)
