@@ -2,12 +2,7 @@
 # so adding a subcommand touches no shared file. Linked from object files, so nothing is dropped.
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rlrepro ${app_srcs})
-set(_modules)
-foreach(m core nn dist envs replay algos train tabular stats render)
-  if(TARGET rlrepro_${m})
-    list(APPEND _modules rlrepro_${m})
-  endif()
-endforeach()
+get_property(_modules GLOBAL PROPERTY RLREPRO_MODULES)
 if(TARGET rlrepro_checks)
   list(APPEND _modules rlrepro_checks)
 endif()

@@ -1,0 +1,1 @@
+rlrepro_module(optim DEPS rlrepro_core)

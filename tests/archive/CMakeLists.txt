@@ -1,0 +1,1 @@
+rlrepro_gtest(archive LIBS rlrepro_core)

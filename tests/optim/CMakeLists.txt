@@ -1,0 +1,1 @@
+rlrepro_gtest(optim LIBS rlrepro_optim)
