@@ -1,0 +1,1 @@
+rlrepro_module(stats DEPS rlrepro_core Boost::boost)
