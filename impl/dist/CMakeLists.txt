@@ -1,0 +1,1 @@
+rlrepro_module(dist DEPS rlrepro_core)

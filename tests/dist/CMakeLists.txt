@@ -1,0 +1,1 @@
+rlrepro_gtest(dist LIBS rlrepro_dist Boost::headers LABELS unit)
