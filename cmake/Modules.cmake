@@ -41,7 +41,9 @@ function(rlrepro_gtest name)
   gtest_discover_tests(test_${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
-               ENVIRONMENT "RLREPRO_SOURCE_DIR=${CMAKE_SOURCE_DIR};RLREPRO_BINARY=${CMAKE_BINARY_DIR}/bin/rlrepro"
+               # One value per property: a ';' inside would split into separate properties.
+               ENVIRONMENT "RLREPRO_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+               ENVIRONMENT_MODIFICATION "RLREPRO_BINARY=set:${CMAKE_BINARY_DIR}/bin/rlrepro"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

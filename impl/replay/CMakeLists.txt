@@ -1,0 +1,1 @@
+rlrepro_module(replay DEPS rlrepro_core)

@@ -1,0 +1,1 @@
+rlrepro_module(tabular DEPS rlrepro_core nlohmann_json::nlohmann_json)

@@ -1,0 +1,1 @@
+rlrepro_gtest(checks LIBS rlrepro_checks)

@@ -1,0 +1,1 @@
+rlrepro_gtest(tabular LIBS rlrepro_tabular)
