@@ -1,0 +1,135 @@
+#include "algos/common/update_bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <limits>
+
+#include "algos/common/gemm_cost.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+
+namespace rlrepro::algos {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using FMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU seconds of the calling thread: what the update costs even when other processes share the core.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// The update's GEMMs as Eigen evaluates them in nn::Linear (noalias products, transposes as
+// expressions), each on its own operands so caches see what they would in the update.
+struct GemmBench {
+  struct Op {
+    GemmShape shape;
+    FMat a, b, c;
+  };
+  std::vector<Op> ops;
+  explicit GemmBench(const UpdateCost& cost, Rng& rng) {
+    for (const auto& g : cost.gemms) {
+      Op op{g, {}, {}, {}};
+      op.a = g.lhs_transposed ? FMat(g.k, g.m) : FMat(g.m, g.k);
+      op.b = g.rhs_transposed ? FMat(g.n, g.k) : FMat(g.k, g.n);
+      op.c = FMat::Zero(g.m, g.n);
+      for (Eigen::Index i = 0; i < op.a.size(); ++i) op.a.data()[i] = float(rng.uniform(-1, 1));
+      for (Eigen::Index i = 0; i < op.b.size(); ++i) op.b.data()[i] = float(rng.uniform(-1, 1));
+      ops.push_back(std::move(op));
+    }
+  }
+  void run_once() {
+    for (auto& op : ops) {
+      const auto& g = op.shape;
+      if (g.lhs_transposed)
+        op.c.noalias() = op.a.transpose() * op.b;
+      else if (g.rhs_transposed)
+        op.c.noalias() += op.a * op.b.transpose();
+      else
+        op.c.noalias() = op.a * op.b;
+    }
+  }
+};
+
+}  // namespace
+
+UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBenchOptions& o) {
+  if (o.obs_dim <= 0 || o.action_dim <= 0) fail("bench update: --obs and --act must be positive");
+  if (!(o.seconds > 0)) fail("bench update: --seconds must be positive, got ", o.seconds);
+  const Space obs_space = Space::box(std::vector<int>{o.obs_dim}, -std::numeric_limits<double>::infinity(),
+                                     std::numeric_limits<double>::infinity());
+  const bool discrete = o.discrete_actions > 0;
+  const Space act_space =
+      discrete ? Space::discrete(o.discrete_actions) : Space::box(std::vector<int>{o.action_dim}, -1.0, 1.0);
+  auto agent = make_agent(obs_space, act_space);
+  Rng rng(o.seed, 77);
+  Vec obs(o.obs_dim), next(o.obs_dim), action(discrete ? 1 : o.action_dim);
+  for (int i = 0; i < o.obs_dim; ++i) obs[i] = rng.normal();
+  for (int t = 0; t < o.fill; ++t) {
+    for (int i = 0; i < o.obs_dim; ++i) next[i] = rng.normal();
+    if (discrete)
+      action[0] = static_cast<double>(rng.uniform_int(static_cast<uint64_t>(o.discrete_actions)));
+    else
+      for (int i = 0; i < o.action_dim; ++i) action[i] = rng.uniform(-1, 1);
+    const bool term = rng.bernoulli(0.01);
+    agent->observe({obs, action, rng.normal(), next, term, false});
+    obs = next;
+  }
+  Diagnostics diag(agent->diagnostic_names());
+  for (int k = 0; k < o.warmup_updates; ++k) agent->update(o.env_step, diag);
+
+  UpdateBenchResult r;
+  const HasUpdateCost* costed = dynamic_cast<const HasUpdateCost*>(agent.get());
+  const UpdateCost cost = costed ? costed->update_cost() : UpdateCost{};
+  GemmBench gemm(cost, rng);
+  if (costed)
+    for (int k = 0; k < 5; ++k) gemm.run_once();
+  // Updates and GEMMs alternate in short chunks and the fastest chunk of each counts, so load from
+  // other processes on a shared machine hurts both figures alike instead of skewing their ratio.
+  const int rounds = 5;
+  const double chunk = o.seconds / rounds;
+  double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300;
+  for (int round = 0; round < rounds; ++round) {
+    int64_t n = 0;
+    auto t0 = Clock::now();
+    double c0 = thread_cpu_seconds();
+    do {
+      agent->update(o.env_step, diag);
+      ++n;
+    } while (seconds_since(t0) < chunk);
+    const double s = seconds_since(t0);
+    best_update_cpu = std::min(best_update_cpu, (thread_cpu_seconds() - c0) / double(n));
+    r.updates += n;
+    r.seconds += s;
+    best_update_s = std::min(best_update_s, s / double(n));
+    if (!costed) continue;
+    n = 0;
+    t0 = Clock::now();
+    c0 = thread_cpu_seconds();
+    do {
+      gemm.run_once();
+      ++n;
+    } while (seconds_since(t0) < chunk);
+    best_gemm_s = std::min(best_gemm_s, seconds_since(t0) / double(n));
+    best_gemm_cpu = std::min(best_gemm_cpu, (thread_cpu_seconds() - c0) / double(n));
+  }
+  r.updates_per_s = 1.0 / best_update_s;
+  r.updates_per_cpu_s = 1.0 / best_update_cpu;
+  if (costed) {
+    r.flops_per_update = cost.flops();
+    r.gflops = r.flops_per_update * r.updates_per_s / 1e9;
+    r.gemm_count = static_cast<int>(cost.gemms.size());
+    r.gemm_gflops = cost.flops() / best_gemm_s / 1e9;
+    r.gflops_cpu = r.flops_per_update * r.updates_per_cpu_s / 1e9;
+    r.gemm_gflops_cpu = cost.flops() / best_gemm_cpu / 1e9;
+  }
+  return r;
+}
+
+}  // namespace rlrepro::algos

@@ -1,0 +1,44 @@
+#pragma once
+// `rlrepro bench update`: how fast one off-policy update runs, single-threaded, beside the plain
+// Eigen GEMM rate of the same matrix shapes measured in the same run (the update's ceiling on this
+// machine). Any Agent plugs in through a factory; its FLOPs are known when it implements
+// HasUpdateCost (gemm_cost.hpp). The agent's replay is filled with random transitions first and
+// update() is then called at an env step past every warm-up threshold, so each call performs the
+// algorithm's regular update(s) for one env step.
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include "algos/agent.hpp"
+
+namespace rlrepro::algos {
+
+struct UpdateBenchResult {
+  int64_t updates = 0;        // update() calls timed, all rounds
+  double seconds = 0;
+  double updates_per_s = 0;     // of the fastest round (updates and GEMMs alternate in rounds)
+  double flops_per_update = 0;  // 0 when the agent does not report its GEMMs
+  double gflops = 0;            // achieved: flops_per_update * updates_per_s / 1e9
+  double gemm_gflops = 0;       // plain Eigen float GEMMs of the update's shapes
+  // The same three figures per second of this thread's CPU time (clock_gettime): on a shared,
+  // oversubscribed machine wall time also counts the time other processes held the core.
+  double updates_per_cpu_s = 0, gflops_cpu = 0, gemm_gflops_cpu = 0;
+  int gemm_count = 0;
+};
+
+struct UpdateBenchOptions {
+  int obs_dim = 17;
+  int action_dim = 6;
+  int discrete_actions = 0;     // > 0: Discrete(n) actions (the DQN family); action_dim is then unused
+  int fill = 20000;             // random transitions observed before timing
+  int warmup_updates = 20;
+  double seconds = 3.0;         // timing budget of each of the two measurements (5 rounds)
+  int64_t env_step = 1000000000;  // passed to update(): beyond any start phase
+  uint64_t seed = 0;
+};
+
+using AgentFactory = std::function<std::unique_ptr<Agent>(const Space& obs, const Space& act)>;
+
+UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBenchOptions& options);
+
+}  // namespace rlrepro::algos

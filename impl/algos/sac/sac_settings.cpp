@@ -1,0 +1,64 @@
+#include "algos/sac/sac_settings.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace rlrepro::algos {
+
+void SacSettings::bind(ParamSet& ps) {
+  ps.add("variant", &variant, "v2 (twin Q, target Q; Haarnoja et al. 2018b) or v1 (V and target V; 2018a)");
+  ps.add("hidden", &hidden, "hidden layer sizes of actor, critics and V (course project: 256,256 ReLU)");
+  ps.add("twin_q", &twin_q, "two Q-functions, minimum used in targets and actor loss (both SAC papers)");
+  ps.add("lr", &lr, "Adam learning rate of actor, critics and V (course project: 3e-4)");
+  ps.add("alpha_lr", &alpha_lr, "Adam learning rate of log(alpha) (Haarnoja et al. 2018b: 3e-4)");
+  ps.add("gamma", &gamma, "discount (course project: 0.99)");
+  ps.add("tau", &tau, "Polyak rate of the target networks, every update (course project: 0.005)");
+  ps.add("batch_size", &batch_size, "minibatch size (course project: 256)");
+  ps.add("buffer_size", &buffer_size, "replay capacity (course project: 1e6)");
+  ps.add("start_steps", &start_steps, "uniformly random actions for the first N env steps (course project: 10000)");
+  ps.add("update_after", &update_after, "first update at this env step; -1 = start_steps (course project)");
+  ps.add("updates_per_step", &updates_per_step, "gradient steps per env step (course project: 1)");
+  ps.add("auto_alpha", &auto_alpha, "tune the temperature (course project eq. 22) instead of fixing it");
+  ps.add("alpha", &alpha, "fixed temperature when auto_alpha is false (course project: 0.2)");
+  ps.add("initial_alpha", &initial_alpha, "initial temperature when tuned (softlearning / SB3: 1.0)");
+  ps.add("target_entropy_per_dim", &target_entropy_per_dim, "target entropy H0 = this * |A| (Haarnoja 2018b: -1)");
+  ps.add("alpha_loss", &alpha_loss, "alpha (eq. 22: alpha * E[-logp - H0]) or log_alpha (softlearning's form)");
+  ps.add("log_std_min", &log_std_min, "log-std clamp, lower (Haarnoja's code: -20)");
+  ps.add("log_std_max", &log_std_max, "log-std clamp, upper (Haarnoja's code: 2)");
+  ps.add("per", &per, "prioritized replay (course project Sec. 4.2)");
+  ps.add("per_alpha", &per_alpha, "PER sampling exponent beta_1 (course project: 0.6)");
+  ps.add("per_beta0", &per_beta0, "PER importance exponent beta_2 at step 0 (course project: 0.4)");
+  ps.add("per_beta_increment", &per_beta_increment, "beta_2 increase per env step (course project: 0.001)");
+  ps.add("per_beta_max", &per_beta_max, "beta_2 cap (course project: 1.0)");
+  ps.add("per_epsilon", &per_epsilon, "added to |TD error| so no priority is zero (Schaul et al.: small constant)");
+  ps.add("per_td_target", &per_td_target,
+         "per_critic (eq. 23: each critic against its own target Q) or min (against the training target)");
+}
+
+void SacSettings::validate() const {
+  const auto bad = [](const char* key, const auto& value, const char* need) {
+    fail("sac: parameter '", key, "' = ", value, " is invalid; need ", need);
+  };
+  if (variant != "v1" && variant != "v2") bad("variant", variant, "v1 or v2");
+  if (hidden.empty()) bad("hidden", "[]", "at least one hidden layer");
+  for (int h : hidden)
+    if (h <= 0) bad("hidden", h, "positive layer sizes");
+  if (!(lr >= 0) || !std::isfinite(lr)) bad("lr", lr, ">= 0");
+  if (!(alpha_lr >= 0) || !std::isfinite(alpha_lr)) bad("alpha_lr", alpha_lr, ">= 0");
+  if (!(gamma >= 0 && gamma <= 1)) bad("gamma", gamma, "a value in [0, 1]");
+  if (!(tau >= 0 && tau <= 1)) bad("tau", tau, "a value in [0, 1]");
+  if (batch_size <= 0) bad("batch_size", batch_size, "> 0");
+  if (buffer_size <= 0) bad("buffer_size", buffer_size, "> 0");
+  if (start_steps < 0) bad("start_steps", start_steps, ">= 0");
+  if (update_after < -1) bad("update_after", update_after, ">= 0, or -1 for start_steps");
+  if (updates_per_step < 0) bad("updates_per_step", updates_per_step, ">= 0");
+  if (!(alpha >= 0) || !std::isfinite(alpha)) bad("alpha", alpha, ">= 0");
+  if (!(initial_alpha > 0) || !std::isfinite(initial_alpha)) bad("initial_alpha", initial_alpha, "> 0");
+  if (!std::isfinite(target_entropy_per_dim)) bad("target_entropy_per_dim", target_entropy_per_dim, "a finite number");
+  if (alpha_loss != "alpha" && alpha_loss != "log_alpha") bad("alpha_loss", alpha_loss, "alpha or log_alpha");
+  if (!(log_std_min < log_std_max)) bad("log_std_min", log_std_min, "a value below log_std_max");
+  if (per_td_target != "per_critic" && per_td_target != "min") bad("per_td_target", per_td_target, "per_critic or min");
+}
+
+}  // namespace rlrepro::algos

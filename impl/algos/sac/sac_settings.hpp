@@ -1,0 +1,51 @@
+#pragma once
+// SAC's hyperparameters. Defaults: the D3QN/PPO/SAC course project's appendix (256-256 ReLU, Adam
+// lr 3e-4, gamma 0.99, batch 256, buffer 1e6, tau 0.005, one batch per env step after the first
+// 10,000 steps, alpha 0.2 when fixed, PER beta_1 0.6 and beta_2 0.4 + 0.001 per env step up to 1),
+// and where it is silent Haarnoja et al. 2018b (arXiv 1812.05905) and its reference code
+// (softlearning): target entropy -|A|, initial temperature 1, log-std clamped to [-20, 2].
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/param_set.hpp"
+
+namespace rlrepro::algos {
+
+struct SacSettings {
+  std::string variant = "v2";        // v2: twin Q + target Qs (Haarnoja 2018b); v1: V + target V (2018a)
+  std::vector<int> hidden = {256, 256};
+  bool twin_q = true;                // two Q-functions and their minimum (both generations use it)
+  double lr = 3e-4;                  // actor, critics, V
+  double alpha_lr = 3e-4;            // log-temperature
+  double gamma = 0.99;
+  double tau = 0.005;
+  int batch_size = 256;
+  int64_t buffer_size = 1000000;
+  int64_t start_steps = 10000;       // uniformly random actions first
+  int64_t update_after = -1;         // first update at this env step; -1: start_steps
+  int updates_per_step = 1;
+  bool auto_alpha = true;            // eq. 22 of the course project
+  double alpha = 0.2;                // the fixed temperature
+  double initial_alpha = 1.0;        // start of the tuned temperature (softlearning, SB3)
+  double target_entropy_per_dim = -1.0;  // H0 = this * |A| (the -|A| heuristic)
+  std::string alpha_loss = "alpha";  // "alpha": eq. 22, J = alpha * E[-logp - H0];
+                                     // "log_alpha": log(alpha) in place of alpha (softlearning, SB3)
+  double log_std_min = -20.0;
+  double log_std_max = 2.0;
+  bool per = false;                  // prioritized replay
+  double per_alpha = 0.6;
+  double per_beta0 = 0.4;
+  double per_beta_increment = 0.001;
+  double per_beta_max = 1.0;
+  double per_epsilon = 1e-6;
+  std::string per_td_target = "per_critic";  // eq. 23 literally: critic l's error against its own
+                                             // target Q_l(s',a'); "min": the shared (min) target
+
+  void bind(ParamSet& ps);
+  void validate() const;  // names the offending key
+  bool v1() const { return variant == "v1"; }
+  int64_t first_update_step() const { return update_after < 0 ? start_steps : update_after; }
+};
+
+}  // namespace rlrepro::algos

@@ -1,0 +1,41 @@
+#pragma once
+// SPAC's hyperparameters. The paper (Section V) gives only the multi-goal networks (two hidden layers
+// of 100 units, a mixture of four Gaussians); everything else is SAC's default where the paper is
+// silent (the course project's appendix, as in sac_settings.hpp): 256-256 ReLU, Adam lr 3e-4,
+// gamma 0.99, batch 256, buffer 1e6, tau 0.005, one update per env step after 10,000 random steps,
+// log-std clamped to [-20, 2], and the fixed temperature alpha = 0.2 of SAC (the paper states no
+// value of its regularisation coefficient; Fig. 4 sweeps it on Torcs without numbers in our text).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/param_set.hpp"
+
+namespace rlrepro::algos {
+
+struct SpacSettings {
+  std::string policy = "gaussian";   // gaussian (MuJoCo, as the paper) or mixture (Section IV-C)
+  int components = 4;                // mixture components K (Section V-A: four)
+  std::vector<int> hidden = {256, 256};
+  double lr = 3e-4;                  // actor, Q and V
+  double gamma = 0.99;
+  double tau = 0.005;                // Polyak rate of the target V
+  double alpha = 0.2;                // regularisation coefficient of the sparse Tsallis entropy
+  std::string baseline = "value";    // value: b(s) = V(s) - alpha/2 (1 - E_pi[pi]); sample: Q(s, a'),
+                                     // a' a second, independent draw; none: b = 0
+  int batch_size = 256;
+  int64_t buffer_size = 1000000;
+  int64_t start_steps = 10000;
+  int64_t update_after = -1;         // -1: start_steps
+  int updates_per_step = 1;
+  double log_std_min = -20.0;
+  double log_std_max = 2.0;
+
+  void bind(ParamSet& ps);
+  void validate() const;  // names the offending key
+  bool mixture() const { return policy == "mixture"; }
+  int policy_components() const { return mixture() ? components : 0; }
+  int64_t first_update_step() const { return update_after < 0 ? start_steps : update_after; }
+};
+
+}  // namespace rlrepro::algos

@@ -1,0 +1,1 @@
+rlrepro_gtest(eac LIBS rlrepro_algos rlrepro_train)

@@ -1,0 +1,78 @@
+// EAC learns (issue 9): mean evaluation return >= 900 on InvertedPendulum-v4 within 30,000 env
+// steps. Every hyperparameter is the EAC default (eac_settings.hpp: the replication's SAC-v1 base,
+// 256-256, lr 3e-4, batch 256, tau 0.005, beta 0.2, first update and end of the random phase at
+// 10,000 steps). The evaluation: 10 deterministic episodes every 1,000 steps; the test stops at the
+// first evaluation that reaches the threshold ("within N steps"). The loop mirrors
+// impl/train/trainer.cpp (random start, act, observe, update, separate eval env) and prints the
+// runtime and the diagnostics of the last 1,000 steps.
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "algos/eac/eac_agent.hpp"
+#include "core/cpu_cache.hpp"
+#include "envs/registry.hpp"
+
+namespace rlrepro::algos {
+namespace {
+
+double evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
+  double total = 0;
+  Vec action;
+  for (int e = 0; e < episodes; ++e) {
+    Vec obs = env.reset(seed * 1000 + e);
+    while (true) {
+      agent.act(obs, action, false);
+      const StepResult r = env.step(action);
+      total += r.reward;
+      if (r.terminated || r.truncated) break;
+      obs = r.obs;
+    }
+  }
+  return total / episodes;
+}
+
+int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed, int64_t max_steps, double threshold) {
+  configure_eigen_caches();
+  const auto start = std::chrono::steady_clock::now();
+  auto env = make_env(env_name);
+  auto eval_env = make_env(env_name);
+  auto agent = make_eac_agent(s, env->observation_space(), env->action_space(), seed);
+  const auto names = agent->diagnostic_names();
+  Diagnostics diag(names);
+  Rng explore(seed, 2);
+  Vec obs = env->reset(seed), action(env->action_space().flat_dim());
+  for (int64_t step = 1; step <= max_steps; ++step) {
+    if (step - 1 < agent->random_start_steps()) {
+      for (int i = 0; i < action.size(); ++i)
+        action[i] = explore.uniform(env->action_space().low[i], env->action_space().high[i]);
+    } else {
+      agent->act(obs, action, true);
+    }
+    const StepResult r = env->step(action);
+    agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
+    agent->update(step, diag);
+    obs = (r.terminated || r.truncated) ? env->reset() : r.obs;
+    if (step % 1000 == 0) {
+      const double ret = evaluate(*agent, *eval_env, seed + 17, 10);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("%s seed %llu step %lld (%.0f s): eval return %.1f", env_name.c_str(), (unsigned long long)seed,
+                  (long long)step, wall, ret);
+      for (size_t i = 0; i < names.size(); ++i) std::printf(" %s %.4g", names[i].c_str(), diag.mean(int(i)));
+      std::printf("\n");
+      std::fflush(stdout);
+      diag.reset();
+      if (ret >= threshold) return step;
+    }
+  }
+  return -1;
+}
+
+TEST(EacLearning, InvertedPendulum) {
+  const int64_t reached = steps_to_reach("InvertedPendulum-v4", EacSettings{}, 1, 30000, 900.0);
+  EXPECT_GT(reached, 0) << "no evaluation reached 900 within 30,000 steps";
+}
+
+}  // namespace
+}  // namespace rlrepro::algos

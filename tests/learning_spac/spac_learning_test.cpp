@@ -1,0 +1,104 @@
+// SPAC learns (issue 9):
+//   - MultiGoal-v0, spac-mixture (4 Gaussians, 100-100, the paper's multi-goal setting): at least 80%
+//     of 20 deterministic evaluation episodes end by reaching a goal (termination, +10) at some
+//     evaluation within 10,000 env steps (1,000 random start steps; 30-step episodes);
+//   - InvertedPendulum-v4, spac (Gaussian, 256-256): mean evaluation return >= 950 within 30,000
+//     steps (5,000 random start steps, as SAC's learning test).
+// Every other hyperparameter is the registered default (SAC's where the paper is silent, alpha 0.2).
+// Evaluation every 1,000 steps; the test stops at the first evaluation that meets the threshold.
+// Each test prints its wall time (it is not asserted).
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "algos/spac/spac_agent.hpp"
+#include "core/cpu_cache.hpp"
+#include "envs/registry.hpp"
+
+namespace rlrepro::algos {
+namespace {
+
+struct Eval {
+  double mean_return = 0, terminated_fraction = 0;
+};
+
+Eval evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
+  Eval e;
+  Vec action;
+  for (int k = 0; k < episodes; ++k) {
+    Vec obs = env.reset(seed * 1000 + k);
+    while (true) {
+      agent.act(obs, action, false);
+      const StepResult r = env.step(action);
+      e.mean_return += r.reward;
+      if (r.terminated) e.terminated_fraction += 1;
+      if (r.terminated || r.truncated) break;
+      obs = r.obs;
+    }
+  }
+  e.mean_return /= episodes;
+  e.terminated_fraction /= episodes;
+  return e;
+}
+
+// The env step of the first evaluation that `good` accepts, or -1.
+template <typename Good>
+int64_t steps_to(const std::string& env_name, const SpacSettings& s, uint64_t seed, int64_t max_steps, int episodes,
+                 Good good) {
+  configure_eigen_caches();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto env = make_env(env_name);
+  auto eval_env = make_env(env_name);
+  auto agent = make_spac_agent(s, env->observation_space(), env->action_space(), seed);
+  Diagnostics diag(agent->diagnostic_names());
+  Rng explore(seed, 2);
+  Vec obs = env->reset(seed), action(env->action_space().flat_dim());
+  int64_t reached = -1;
+  for (int64_t step = 1; step <= max_steps && reached < 0; ++step) {
+    if (step - 1 < agent->random_start_steps()) {
+      for (int i = 0; i < action.size(); ++i)
+        action[i] = explore.uniform(env->action_space().low[i], env->action_space().high[i]);
+    } else {
+      agent->act(obs, action, true);
+    }
+    const StepResult r = env->step(action);
+    agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
+    agent->update(step, diag);
+    obs = (r.terminated || r.truncated) ? env->reset() : r.obs;
+    if (step % 1000 == 0) {
+      const Eval e = evaluate(*agent, *eval_env, seed + 17, episodes);
+      std::printf("%s seed %llu step %lld: eval return %.1f, terminated (MultiGoal: goal) %.0f%%, E_pi[pi] %.3g, std %.3g\n",
+                  env_name.c_str(), (unsigned long long)seed, (long long)step, e.mean_return,
+                  100 * e.terminated_fraction, diag.mean(diag.index("pi_sq_mean")), diag.mean(diag.index("policy_std")));
+      std::fflush(stdout);
+      diag.reset();
+      if (good(e)) reached = step;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s seed %llu: wall %.1f s\n", env_name.c_str(), (unsigned long long)seed, wall);
+  return reached;
+}
+
+TEST(SpacLearning, MultiGoalReachesGoals) {
+  SpacSettings s;
+  s.policy = "mixture";
+  s.components = 4;
+  s.hidden = {100, 100};
+  s.start_steps = 1000;
+  const int64_t reached =
+      steps_to("MultiGoal-v0", s, 1, 10000, 20, [](const Eval& e) { return e.terminated_fraction >= 0.8; });
+  EXPECT_GT(reached, 0) << "no evaluation reached a goal in 80% of episodes within 10,000 steps";
+}
+
+TEST(SpacLearning, InvertedPendulum) {
+  SpacSettings s;
+  s.start_steps = 5000;
+  const int64_t reached =
+      steps_to("InvertedPendulum-v4", s, 1, 30000, 10, [](const Eval& e) { return e.mean_return >= 950; });
+  EXPECT_GT(reached, 0) << "no evaluation reached 950 within 30,000 steps";
+}
+
+}  // namespace
+}  // namespace rlrepro::algos

@@ -1,0 +1,1 @@
+rlrepro_gtest(replay LIBS rlrepro_replay)

@@ -1,0 +1,1 @@
+rlrepro_gtest(sac LIBS rlrepro_algos rlrepro_train)

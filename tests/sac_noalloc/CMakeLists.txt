@@ -1,0 +1,1 @@
+rlrepro_gtest(sac_noalloc LIBS rlrepro_algos)

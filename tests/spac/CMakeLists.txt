@@ -1,0 +1,1 @@
+rlrepro_gtest(spac LIBS rlrepro_algos rlrepro_envs)

@@ -1,0 +1,141 @@
+// Finite-difference checks (double) of SPAC's three gradients in spac_core.cpp: the V loss (eq. V)
+// w.r.t. V's parameters, the Q loss (eq. Q) w.r.t. Q's, and the actor surrogate (eq. P: the
+// likelihood-ratio term plus the sparse Tsallis regulariser) w.r.t. the policy's, for the Gaussian
+// and the mixture policy and every baseline. The independent computation is a central difference of
+// each loss re-evaluated by forward passes only; also the Q target against its formula.
+#include <functional>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include "algos/spac/spac_core.hpp"
+#include "core/rng.hpp"
+
+namespace rlrepro::algos {
+namespace {
+
+template <typename Derived>
+Eigen::VectorXd numeric_gradient(Eigen::MatrixBase<Derived>& x, const std::function<double()>& f, double h = 1e-6) {
+  Eigen::VectorXd g(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double saved = x(i);
+    x(i) = saved + h;
+    const double up = f();
+    x(i) = saved - h;
+    const double down = f();
+    x(i) = saved;
+    g(i) = (up - down) / (2 * h);
+  }
+  return g;
+}
+
+// Central differences with h = 1e-6 on O(1) smooth functions err by < 1e-8; a ReLU kink crossed
+// by +-h would show as an O(1) error, which tiny random nets make vanishingly unlikely.
+void expect_close(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric, const char* what) {
+  ASSERT_EQ(analytic.size(), numeric.size()) << what;
+  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < analytic.size(); ++i)
+    ASSERT_NEAR(analytic(i), numeric(i), 1e-6 * scale) << what << " coordinate " << i;
+}
+
+struct Tiny {
+  Eigen::MatrixXd obs, action, next_obs;
+  Eigen::RowVectorXd reward, terminated;
+  SpacBatch<double> view() const { return {obs, action, next_obs, reward, terminated}; }
+};
+
+Tiny tiny(int obs_dim, int act_dim, int B, uint64_t seed) {
+  Rng rng(seed);
+  Tiny t;
+  t.obs.resize(obs_dim, B);
+  t.next_obs.resize(obs_dim, B);
+  t.action.resize(act_dim, B);
+  t.reward.resize(B);
+  t.terminated.resize(B);
+  for (Eigen::Index i = 0; i < t.obs.size(); ++i) t.obs(i) = rng.normal();
+  for (Eigen::Index i = 0; i < t.next_obs.size(); ++i) t.next_obs(i) = rng.normal();
+  for (Eigen::Index i = 0; i < t.action.size(); ++i) t.action(i) = rng.uniform(-0.9, 0.9);
+  for (int i = 0; i < B; ++i) {
+    t.reward(i) = rng.normal();
+    t.terminated(i) = i % 3 == 1 ? 1.0 : 0.0;
+  }
+  return t;
+}
+
+SpacSettings small(const std::string& policy, const std::string& baseline) {
+  SpacSettings s;
+  s.policy = policy;
+  s.components = 3;
+  s.hidden = {6, 5};
+  s.baseline = baseline;
+  s.alpha = 0.7;  // large enough that the regulariser's gradient is not negligible beside the score term
+  return s;
+}
+
+class SpacLosses : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+TEST_P(SpacLosses, GradientsMatchFiniteDifferences) {
+  const auto [policy, baseline] = GetParam();
+  const int obs_dim = 3, act_dim = 2, B = 7;
+  Rng init(11);
+  SpacCore<double> core(small(policy, baseline), obs_dim, act_dim, B, init);
+  const Tiny t = tiny(obs_dim, act_dim, B, 5);
+  const auto b = t.view();
+  Rng noise(3);
+  core.sample_actions(b, noise);
+
+  core.value_loss_and_grad(b);
+  const Eigen::VectorXd v_grad = core.value().grads();
+  const Eigen::VectorXd v_num = numeric_gradient(core.value().params(), [&] { return core.value_loss_and_grad(b); });
+  expect_close(v_grad, v_num, "V loss");
+  core.value_loss_and_grad(b);  // restores V(s) of the unperturbed network for the baseline
+
+  core.actor_loss_and_grad(b);
+  const Eigen::VectorXd pi_grad = core.policy().net().grads();
+  EXPECT_GT(pi_grad.norm(), 1e-3);
+  const Eigen::VectorXd pi_num = numeric_gradient(core.policy().net().params(), [&] { return core.actor_surrogate(b); });
+  expect_close(pi_grad, pi_num, "actor surrogate");
+
+  core.compute_q_target(b);
+  Eigen::RowVectorXd vbar(B);
+  {
+    auto ws = core.target_value().make_workspace(B);
+    vbar = core.target_value().forward(t.next_obs, ws);
+  }
+  for (int i = 0; i < B; ++i)
+    EXPECT_NEAR(core.q_target_values()(i), t.reward(i) + 0.99 * (1 - t.terminated(i)) * vbar(i), 1e-12);
+  core.critic_loss_and_grad(b);
+  const Eigen::VectorXd q_grad = core.critic().net().grads();
+  const Eigen::VectorXd q_num = numeric_gradient(core.critic().net().params(), [&] { return core.critic_loss_and_grad(b); });
+  expect_close(q_grad, q_num, "Q loss");
+}
+
+INSTANTIATE_TEST_SUITE_P(PoliciesAndBaselines, SpacLosses,
+                         ::testing::Combine(::testing::Values("gaussian", "mixture"),
+                                            ::testing::Values("value", "sample", "none")));
+
+// The regulariser alone (zero advantage): with baseline = none and Q == 0 the surrogate is
+// -alpha/2 (1 - I(s)) averaged over the batch, a pure function of the policy's closed-form E_pi[pi].
+TEST(SpacRegulariser, GradientOfClosedFormMatchesFiniteDifferences) {
+  for (const char* policy : {"gaussian", "mixture"}) {
+    Rng init(12);
+    SpacPolicy<double> pi(3, 2, std::string(policy) == "mixture" ? 3 : 0, {6, 5}, init);
+    const Tiny t = tiny(3, 2, 5, 9);
+    auto pass = pi.make_pass(5);
+    pi.forward(t.obs, pass);
+    pi.net().zero_grad();
+    const Eigen::RowVectorXd zero = Eigen::RowVectorXd::Zero(5), dI = Eigen::RowVectorXd::Constant(5, 0.35 / 5);
+    pi.backward(pass, zero, dI);
+    const Eigen::VectorXd analytic = pi.net().grads();
+    auto check = pi.make_pass(5);
+    const Eigen::VectorXd numeric = numeric_gradient(pi.net().params(), [&] {
+      pi.forward(t.obs, check);
+      return -0.35 * (1.0 - check.pi_sq.head(5).array()).mean();
+    });
+    EXPECT_GT(analytic.norm(), 1e-4) << policy;
+    expect_close(analytic, numeric, policy);
+  }
+}
+
+}  // namespace
+}  // namespace rlrepro::algos

@@ -1,0 +1,1 @@
+rlrepro_gtest(td3 LIBS rlrepro_algos)
