@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "algos/deterministic/deterministic_agent.hpp"
-#include "tests/nn_noalloc/counting_allocator.hpp"
+#include "tests/support/heap_counter.hpp"
 
 namespace rlrepro::algos {
 namespace {

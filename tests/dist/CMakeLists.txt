@@ -1,1 +1,1 @@
-rlrepro_gtest(dist LIBS rlrepro_dist Boost::headers LABELS unit)
+rlrepro_gtest(dist LIBS rlrepro_dist Boost::headers rlrepro_heap_counter LABELS unit)

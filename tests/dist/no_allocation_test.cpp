@@ -9,7 +9,7 @@
 #include "dist/gaussian_mixture.hpp"
 #include "dist/log_std_bounds.hpp"
 #include "dist/tanh_gaussian.hpp"
-#include "heap_counter.hpp"
+#include "tests/support/heap_counter.hpp"
 #include "support.hpp"
 
 namespace rlrepro::dist {

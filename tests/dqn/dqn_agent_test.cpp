@@ -11,7 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "tests/nn_noalloc/counting_allocator.hpp"
+#include "tests/support/heap_counter.hpp"
 #include "train/trainer.hpp"
 
 namespace rlrepro::algos {

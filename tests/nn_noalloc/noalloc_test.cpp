@@ -9,7 +9,7 @@
 #include "nn/init.hpp"
 #include "nn/loss.hpp"
 #include "nn/sequential.hpp"
-#include "tests/nn_noalloc/counting_allocator.hpp"
+#include "tests/support/heap_counter.hpp"
 
 namespace rlrepro::nn {
 namespace {

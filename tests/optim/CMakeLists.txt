@@ -1,1 +1,1 @@
-rlrepro_gtest(optim LIBS rlrepro_optim)
+rlrepro_gtest(optim LIBS rlrepro_optim rlrepro_heap_counter)

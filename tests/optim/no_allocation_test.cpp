@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "heap_counter.hpp"
+#include "tests/support/heap_counter.hpp"
 #include "optim/adam.hpp"
 #include "optim/grad_clip.hpp"
 #include "optim/rmsprop.hpp"

@@ -1,1 +1,1 @@
-rlrepro_gtest(sac_noalloc LIBS rlrepro_algos)
+rlrepro_gtest(sac_noalloc LIBS rlrepro_algos rlrepro_heap_counter)

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "algos/sac/sac_agent.hpp"
-#include "heap_counter.hpp"
+#include "tests/support/heap_counter.hpp"
 
 namespace rlrepro::algos {
 namespace {

@@ -1,3 +1,3 @@
-# Reuses tests/nn_noalloc's counting allocator (glibc entry points replaced, forwarding to __libc_*).
+# Links the shared counting allocator (tests/support) (glibc entry points replaced, forwarding to __libc_*).
 rlrepro_gtest(ppo_noalloc LIBS rlrepro_algos LABELS unit TIMEOUT 120)
-target_sources(test_ppo_noalloc PRIVATE ${CMAKE_SOURCE_DIR}/tests/nn_noalloc/counting_allocator.cpp)
+target_link_libraries(test_ppo_noalloc PRIVATE rlrepro_heap_counter)

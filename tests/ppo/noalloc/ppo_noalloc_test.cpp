@@ -5,7 +5,7 @@
 
 #include "algos/ppo/ppo_agent.hpp"
 #include "core/rng.hpp"
-#include "tests/nn_noalloc/counting_allocator.hpp"
+#include "tests/support/heap_counter.hpp"
 
 namespace rlrepro::algos {
 namespace {

@@ -1,4 +1,4 @@
-#include "heap_counter.hpp"
+#include "tests/support/heap_counter.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -55,11 +55,18 @@ int posix_memalign(void** out, size_t alignment, size_t n) {
 namespace rlrepro::testing {
 
 // Counting starts at zero for each counter; nesting is not needed by the tests.
-HeapCounter::HeapCounter() {
+HeapCounter::HeapCounter() { start_counting_allocations(); }
+HeapCounter::~HeapCounter() { g_active.fetch_sub(1); }
+int64_t HeapCounter::allocations() const { return g_allocations.load(); }
+
+void start_counting_allocations() {
   g_allocations.store(0);
   g_active.fetch_add(1);
 }
-HeapCounter::~HeapCounter() { g_active.fetch_sub(1); }
-int64_t HeapCounter::allocations() const { return g_allocations.load(); }
+
+long stop_counting_allocations() {
+  g_active.fetch_sub(1);
+  return static_cast<long>(g_allocations.load());
+}
 
 }  // namespace rlrepro::testing
