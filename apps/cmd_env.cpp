@@ -165,43 +165,74 @@ void cmd_rollout(const EnvArgs& args, const std::string& actions_path, const std
   const auto actions = read_actions(actions_path);
   const int obs_dim = env->observation_space().flat_dim();
   std::string out = "step,reward,terminated,truncated";
-  for (int i = 0; i < obs_dim; ++i) out += ",obs_" + std::to_string(i);
+  for (int i = 0; i < obs_dim; ++i) {
+    out += ",obs_";
+    out += std::to_string(i);
+  }
   out += "\n";
   env->reset(seed);
   for (size_t t = 0; t < actions.size(); ++t) {
     const auto r = env->step(actions[t]);
-    out += std::to_string(t + 1) + "," + num(r.reward) + "," + (r.terminated ? "1" : "0") + "," +
-           (r.truncated ? "1" : "0");
-    for (int i = 0; i < obs_dim; ++i) out += "," + num(r.obs[i]);
+    out += std::to_string(t + 1);
+    out += ',';
+    out += num(r.reward);
+    out += r.terminated ? ",1" : ",0";
+    out += r.truncated ? ",1" : ",0";
+    for (int i = 0; i < obs_dim; ++i) {
+      out += ',';
+      out += num(r.obs[i]);
+    }
     out += "\n";
     if (r.terminated || r.truncated) break;
   }
   rlrepro::write_file_atomic(out_path, out);
 }
 
-void cmd_bench(const EnvArgs& args, int steps) {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Alternates blocks of env steps and of the bare simulator, so that a change of machine load
+// affects both sides alike; the figures are medians over the rounds.
+void cmd_bench(const EnvArgs& args, int steps, int rounds) {
   if (steps <= 0) fail("env bench: --steps must be positive, got ", steps);
+  if (rounds <= 0) fail("env bench: --rounds must be positive, got ", rounds);
   auto env = args.make();
   rlrepro::Rng rng(1);
   std::vector<Vec> actions;
   for (int i = 0; i < 1024; ++i) actions.push_back(random_action(env->action_space(), rng));
   env->reset(1);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < steps; ++i) {
-    const auto r = env->step(actions[static_cast<size_t>(i) & 1023]);
-    if (r.terminated || r.truncated) env->reset();
+  const int per_round = std::max(1, steps / rounds);
+  std::vector<double> env_rates, raw_rates, ratios;
+  size_t k = 0;
+  for (int round = 0; round < rounds; ++round) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < per_round; ++i) {
+      const auto r = env->step(actions[k++ & 1023]);
+      if (r.terminated || r.truncated) env->reset();
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    env_rates.push_back(per_round / std::max(secs, 1e-12));
+    const double raw_rate = env->bench_raw_steps_per_s(per_round);
+    raw_rates.push_back(raw_rate > 0 ? raw_rate : std::nan(""));
+    ratios.push_back(raw_rates.back() / env_rates.back());
+    std::cout << "round " << round + 1 << ": env " << num(env_rates.back()) << " steps/s, raw "
+              << num(raw_rates.back()) << " env steps/s, ratio " << num(ratios.back()) << "\n";
   }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double env_rate = steps / std::max(secs, 1e-12);
-  const double raw_rate = env->bench_raw_steps_per_s(steps);
-  std::cout << "env steps: " << steps << " in " << num(secs) << " s (episodes reset as they end, random actions)\n";
-  if (raw_rate > 0)
-    std::cout << "raw simulator: " << num(raw_rate) << " env steps/s\n";
+  const double env_rate = median(env_rates);
+  const bool has_raw = std::isfinite(raw_rates.front());
+  const double raw = has_raw ? median(raw_rates) : std::nan("");
+  std::cout << "env steps: " << rounds << " rounds of " << per_round
+            << " (episodes reset as they end, random actions); rates below are medians over the rounds\n";
+  if (has_raw)
+    std::cout << "median of the per-round ratios: " << num(median(ratios)) << "\n";
   else
     std::cout << "raw simulator: none for this env (reported as nan)\n";
-  const double raw = raw_rate > 0 ? raw_rate : std::nan("");
+  const double ratio = raw / env_rate;
   std::cout << "env=" << env->name() << " env_steps_per_s=" << num(env_rate) << " raw_env_steps_per_s=" << num(raw)
-            << " overhead_ratio=" << num(raw / env_rate) << "\n";
+            << " overhead_ratio=" << num(ratio) << "\n";
 }
 
 void cmd_render(const EnvArgs& args, int steps, int every, uint64_t seed, int width, int height,
@@ -271,8 +302,10 @@ rlrepro::cli::CommandRegistrar reg_env_cmds("env", 0, [](CLI::App& env) {
     auto args = std::make_shared<EnvArgs>();
     auto steps = std::make_shared<int>(20000);
     args->add_to(cmd, true);
-    cmd->add_option("--steps", *steps, "Steps to time (default 20000)");
-    cmd->callback([=] { cmd_bench(*args, *steps); });
+    auto rounds = std::make_shared<int>(9);
+    cmd->add_option("--steps", *steps, "Steps to time in all (default 20000)");
+    cmd->add_option("--rounds", *rounds, "Alternating env/raw rounds; medians are reported (default 9)");
+    cmd->callback([=] { cmd_bench(*args, *steps, *rounds); });
   }
   {
     auto* cmd = env.add_subcommand("render", "PNG frames of seeded uniform-random actions, plus contact_sheet.png");
