@@ -1,0 +1,122 @@
+// rlrepro replicate / analyze / report: a paper's experiments, their analysis against its claims,
+// and the report (see impl/replicate/engine.hpp for the data flow, reference/SCHEMA.md for the
+// reference files).
+#include <unistd.h>
+
+#include <iostream>
+#include <thread>
+
+#include "checks/check.hpp"
+#include "command_registry.hpp"
+#include "core/error.hpp"
+#include "replicate/engine.hpp"
+#include "replicate/local_executor.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace rp = rlrepro::replicate;
+
+struct PathArgs {
+  std::string runs, results, reports;
+  rp::EnginePaths resolve() const {
+    rp::EnginePaths p = rp::default_paths(rp::locate_source_dir());
+    if (!runs.empty()) p.runs = fs::absolute(runs);
+    if (!results.empty()) p.results = fs::absolute(results);
+    if (!reports.empty()) p.reports = fs::absolute(reports);
+    return p;
+  }
+};
+
+void add_path_options(CLI::App* cmd, PathArgs& a) {
+  cmd->add_option("--runs-dir", a.runs, "Runs folder (default: <source>/runs)");
+  cmd->add_option("--results-dir", a.results, "Results folder (default: <source>/results)");
+  cmd->add_option("--reports-dir", a.reports, "Reports folder (default: <source>/reports)");
+}
+
+// Analytic checks run in-process; a name that is not registered is "not available".
+rp::CheckRunner check_runner() {
+  return [](const std::string& name) -> std::optional<nlohmann::json> {
+    for (const auto& c : rlrepro::checks::all_checks())
+      if (c.name == name) return rlrepro::checks::to_json(c.run());
+    return std::nullopt;
+  };
+}
+
+fs::path self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) rlrepro::fail("cannot read /proc/self/exe: ", ec.message());
+  return p;
+}
+
+int default_jobs() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
+  struct Args {
+    rp::ReplicateOptions opt;
+    PathArgs paths;
+    bool list = false, no_report = false, no_figures = false;
+  };
+  auto a = std::make_shared<Args>();
+  a->opt.jobs = default_jobs();
+  auto* cmd = app.add_subcommand("replicate", "Run a paper's experiments at a budget, then analyze and report");
+  cmd->add_option("--paper", a->opt.paper, "Paper id (reference/<id>.toml)");
+  cmd->add_option("--budget", a->opt.budget, "smoke | short | full (the file's [budget.*])")->default_val("short");
+  cmd->add_option("--jobs", a->opt.jobs, "Runs side by side (default: cores)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--dry-run", a->opt.dry_run, "Print the grid and its estimated cost, run nothing");
+  cmd->add_flag("--list", a->list, "List the papers and their budgets");
+  cmd->add_flag("--no-report", a->no_report, "Stop after the analysis");
+  cmd->add_flag("--no-figures", a->no_figures, "Write the report without running the plotting script");
+  add_path_options(cmd, a->paths);
+  cmd->callback([a] {
+    const rp::EnginePaths paths = a->paths.resolve();
+    if (a->list) {
+      for (const auto& id : rp::list_papers(paths.source)) {
+        const auto ref = rp::load_paper(paths, id);
+        std::vector<std::string> budgets;
+        for (const auto& b : ref.budgets) budgets.push_back(b.name);
+        std::cout << id << "\t" << ref.claims.size() << " claims\tbudgets: " << rlrepro::join(budgets) << "\t"
+                  << ref.title << "\n";
+      }
+      return;
+    }
+    if (a->opt.paper.empty()) rlrepro::fail("replicate: --paper is required (papers: ", rlrepro::join(rp::list_papers(paths.source)), ")");
+    a->opt.report = !a->no_report;
+    a->opt.figures = !a->no_figures;
+    std::unique_ptr<rp::Executor> executor;
+    if (!a->opt.dry_run) executor = std::make_unique<rp::LocalExecutor>(self_executable(), a->opt.jobs);
+    const int not_complete = rp::replicate(paths, a->opt, executor.get(), check_runner(), std::cout);
+    if (not_complete) std::cout << "[replicate] " << not_complete << " runs did not complete (see the report's Runs section)\n";
+  });
+});
+
+rlrepro::cli::CommandRegistrar reg_analyze("", 41, [](CLI::App& app) {
+  struct Args {
+    std::string paper, budget;
+    PathArgs paths;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("analyze", "Evaluate a paper's claims from its runs -> results/<paper>/<budget>/claims.json");
+  cmd->add_option("--paper", a->paper, "Paper id")->required();
+  cmd->add_option("--budget", a->budget, "Budget whose runs to analyze")->default_val("short");
+  add_path_options(cmd, a->paths);
+  cmd->callback([a] { rp::analyze(a->paths.resolve(), a->paper, a->budget, check_runner(), std::cout); });
+});
+
+rlrepro::cli::CommandRegistrar reg_report("", 42, [](CLI::App& app) {
+  struct Args {
+    std::string paper, budget;
+    PathArgs paths;
+    bool no_figures = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("report", "Write reports/<paper>.md (figures, claim table) and reports/README.md");
+  cmd->add_option("--paper", a->paper, "Paper id")->required();
+  cmd->add_option("--budget", a->budget, "Budget whose results to report")->default_val("short");
+  cmd->add_flag("--no-figures", a->no_figures, "Do not run the plotting script");
+  add_path_options(cmd, a->paths);
+  cmd->callback([a] { rp::report(a->paths.resolve(), a->paper, a->budget, !a->no_figures, std::cout); });
+});
+
+}  // namespace

@@ -1,0 +1,539 @@
+#include "replicate/claim_evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/build_info.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "replicate/one_sample.hpp"
+#include "replicate/spec_hash.hpp"
+#include "stats/bootstrap.hpp"
+#include "stats/compare.hpp"
+#include "stats/descriptive.hpp"
+#include "stats/holm.hpp"
+#include "stats/mann_whitney.hpp"
+#include "stats/power.hpp"
+#include "stats/welch.hpp"
+
+namespace rlrepro::replicate {
+
+using json = nlohmann::json;
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+struct Row {
+  json j;
+  bool usable = false;
+  std::string unusable_reason;
+  double p_claim = kNaN, p_opp = kNaN;
+  bool ci_rule = false;  // value/ci_contains: reproduced unless the value is rejected
+  // For seeds needed at the family level (compare rows).
+  bool has_power = false;
+  double difference = 0.0, std_x = 0.0, std_y = 0.0;
+  std::string verdict, reason;
+};
+
+struct Evaluated {
+  const Claim* claim = nullptr;
+  json j;
+  std::vector<Row> rows;
+  bool decidable = false;
+  std::string fixed_verdict, fixed_reason;  // when not decided by rows
+};
+
+MetricSpec metric_spec(const Claim& c, const Reference& ref) {
+  MetricSpec m;
+  m.metric = c.metric;
+  m.final_k = c.final_k > 0 ? c.final_k : ref.stats.final_k;
+  m.threshold = c.threshold;
+  m.column = c.column;
+  return m;
+}
+
+json sample_json(const Reference& ref, const std::string& claim_id, const std::string& group, const std::string& env,
+                 const GroupSample& s) {
+  json j = {{"group", group},
+            {"algo", ref.group(group).algo},
+            {"env", env},
+            {"seeds", s.seeds},
+            {"samples", s.values},
+            {"n", s.values.size()},
+            {"excluded", s.excluded}};
+  if (!s.values.empty()) j["mean"] = stats::mean(s.values);
+  if (s.values.size() >= 2) {
+    const MeanInterval ci = t_interval(s.values);
+    j["std"] = ci.std;
+    j["ci95"] = {ci.low, ci.high};
+    if (ci.std > 0) {
+      Rng rng(fnv1a64(claim_id + "/" + group + "/" + env));
+      stats::BootstrapOptions opt;
+      opt.resamples = ref.stats.bootstrap_resamples;
+      opt.method = stats::BootstrapMethod::percentile;
+      const auto b = stats::bootstrap_ci(s.values, stats::mean_statistic(), rng, opt);
+      j["bootstrap_ci95"] = {b.low, b.high};
+    }
+  }
+  return j;
+}
+
+bool all_equal(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); });
+}
+
+// "better beats worse" on one env.
+Row compare_row(const Reference& ref, const Claim& c, const std::string& better, const std::string& worse,
+                const std::string& env, const SampleSource& source) {
+  const MetricSpec m = metric_spec(c, ref);
+  const GroupSample sb = source(better, env, m);
+  const GroupSample sw = source(worse, env, m);
+  Row row;
+  const char* rel = c.direction == "lower" ? " < " : " > ";
+  row.j = {{"env", env},
+           {"label", better + rel + worse},
+           {"better", sample_json(ref, c.id, better, env, sb)},
+           {"worse", sample_json(ref, c.id, worse, env, sw)},
+           {"test", c.test}};
+  if (sb.values.size() < 2 || sw.values.size() < 2) {
+    row.unusable_reason = cat("too few usable runs (", better, ": ", sb.values.size(), ", ", worse, ": ",
+                              sw.values.size(), "; at least 2 each)");
+    return row;
+  }
+  // Tests look for "x above y"; a lower-is-better metric is negated so the same tests apply.
+  const double sign = c.direction == "lower" ? -1.0 : 1.0;
+  std::vector<double> x, y;
+  for (double v : sb.values) x.push_back(sign * v);
+  for (double v : sw.values) y.push_back(sign * v);
+  row.usable = true;
+  const double diff = stats::mean(x) - stats::mean(y);
+  json effect = {{"mean_difference", diff},
+                 {"in_claimed_direction", "positive means the claimed direction"},
+                 {"probability_of_improvement", stats::probability_of_improvement(x, y)}};
+  if (all_equal(x) && all_equal(y)) {
+    // Zero spread on both sides: the order of the means is certain, the t statistic undefined.
+    row.p_claim = diff > 0 ? 0.0 : 1.0;
+    row.p_opp = diff < 0 ? 0.0 : 1.0;
+    row.j["note"] = "every run of both groups gave the same value; the order of the means is exact";
+  } else {
+    const stats::OneSidedComparison cmp = stats::one_sided_compare(x, y, ref.stats.alpha, ref.stats.target_power);
+    effect["cohens_d"] = finite_or_null(cmp.cohens_d);
+    effect["ci95"] = {cmp.ci95_low, cmp.ci95_high};
+    row.j["power"] = finite_or_null(cmp.power);
+    row.has_power = true;
+    row.difference = diff;
+    row.std_x = cmp.std_better;
+    row.std_y = cmp.std_worse;
+    if (c.test == "mann_whitney") {
+      row.p_claim = stats::mann_whitney_u(x, y, stats::Alternative::greater).p;
+      row.p_opp = stats::mann_whitney_u(y, x, stats::Alternative::greater).p;
+    } else {
+      row.p_claim = cmp.welch.p;
+      row.p_opp = stats::welch_t_test(y, x, stats::Alternative::greater).p;
+      row.j["welch"] = {{"t", cmp.welch.t}, {"df", cmp.welch.df}};
+    }
+  }
+  row.j["effect"] = effect;
+  return row;
+}
+
+Row value_row(const Reference& ref, const Claim& c, const std::string& env, const SampleSource& source) {
+  const MetricSpec m = metric_spec(c, ref);
+  const GroupSample s = source(c.group, env, m);
+  const double value = c.values.at(env);
+  Row row;
+  row.j = {{"env", env},
+           {"label", cat(c.group, " = ", value, " (", c.value_label, ")")},
+           {"sample", sample_json(ref, c.id, c.group, env, s)},
+           {"value", value},
+           {"value_label", c.value_label},
+           {"test", c.test}};
+  if (s.values.size() < 2) {
+    row.unusable_reason = cat("too few usable runs (", c.group, ": ", s.values.size(), "; at least 2)");
+    return row;
+  }
+  row.usable = true;
+  using stats::Alternative;
+  if (c.test == "equivalence") {
+    const double tol = c.tolerance ? *c.tolerance : *c.tolerance_rel * std::fabs(value);
+    row.j["tolerance"] = tol;
+    row.p_claim = std::max(one_sample_t_p(s.values, value - tol, Alternative::greater),
+                           one_sample_t_p(s.values, value + tol, Alternative::less));
+    row.p_opp = std::min(1.0, 2.0 * std::min(one_sample_t_p(s.values, value - tol, Alternative::less),
+                                             one_sample_t_p(s.values, value + tol, Alternative::greater)));
+  } else {
+    row.ci_rule = true;
+    row.p_opp = one_sample_t_p(s.values, value, Alternative::two_sided);
+  }
+  return row;
+}
+
+Row threshold_row(const Reference& ref, const Claim& c, const std::string& env, const SampleSource& source) {
+  const MetricSpec m = metric_spec(c, ref);
+  const GroupSample s = source(c.group, env, m);
+  Row row;
+  row.j = {{"env", env},
+           {"label", cat(c.group, " ", c.op, " ", c.bound)},
+           {"sample", sample_json(ref, c.id, c.group, env, s)},
+           {"bound", c.bound},
+           {"op", c.op},
+           {"test", c.test}};
+  if (s.values.size() < 2) {
+    row.unusable_reason = cat("too few usable runs (", c.group, ": ", s.values.size(), "; at least 2)");
+    return row;
+  }
+  row.usable = true;
+  using stats::Alternative;
+  const Alternative claimed = c.op == ">" ? Alternative::greater : Alternative::less;
+  const Alternative opposite = c.op == ">" ? Alternative::less : Alternative::greater;
+  row.p_claim = one_sample_t_p(s.values, c.bound, claimed);
+  row.p_opp = one_sample_t_p(s.values, c.bound, opposite);
+  return row;
+}
+
+// Range (max - min) of the group means: how much the metric moves when the coefficient changes.
+double range_of_means(const std::vector<std::vector<double>>& groups) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& g : groups) {
+    const double m = stats::mean(g);
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  return hi - lo;
+}
+
+// "stable's range < sensitive's range", by a percentile bootstrap that resamples the seeds of
+// every group independently (each keeps its size). p = (#{d* <= 0} + 1) / (B + 1) with
+// d = range(sensitive) - range(stable): the smallest one-sided level at which the percentile
+// interval of d excludes 0 in the claimed direction.
+Row sensitivity_row(const Reference& ref, const Claim& c, const std::string& env, const SampleSource& source) {
+  const MetricSpec m = metric_spec(c, ref);
+  Row row;
+  row.j = {{"env", env},
+           {"label", cat("range(", join(c.sensitive), ") > range(", join(c.stable), ")")},
+           {"test", c.test}};
+  std::vector<std::vector<double>> stable, sensitive;
+  json js = json::array(), jn = json::array();
+  std::string short_of;
+  for (const auto& g : c.stable) {
+    const GroupSample s = source(g, env, m);
+    js.push_back(sample_json(ref, c.id, g, env, s));
+    if (s.values.size() < 2) short_of += cat(" ", g, ": ", s.values.size());
+    stable.push_back(s.values);
+  }
+  for (const auto& g : c.sensitive) {
+    const GroupSample s = source(g, env, m);
+    jn.push_back(sample_json(ref, c.id, g, env, s));
+    if (s.values.size() < 2) short_of += cat(" ", g, ": ", s.values.size());
+    sensitive.push_back(s.values);
+  }
+  row.j["stable"] = js;
+  row.j["sensitive"] = jn;
+  if (!short_of.empty()) {
+    row.unusable_reason = cat("too few usable runs (", short_of.substr(1), "; at least 2 each)");
+    return row;
+  }
+  row.usable = true;
+  const double r_stable = range_of_means(stable), r_sensitive = range_of_means(sensitive);
+  const double d = r_sensitive - r_stable;
+  Rng rng(fnv1a64(c.id + "/" + env + "/sensitivity"));
+  const int B = ref.stats.bootstrap_resamples;
+  std::vector<double> reps;
+  reps.reserve(static_cast<size_t>(B));
+  auto resample = [&](const std::vector<std::vector<double>>& groups) {
+    std::vector<std::vector<double>> out;
+    for (const auto& g : groups) {
+      std::vector<double> r(g.size());
+      for (auto& v : r) v = g[rng.uniform_int(g.size())];
+      out.push_back(std::move(r));
+    }
+    return out;
+  };
+  int at_most_zero = 0, at_least_zero = 0;
+  for (int b = 0; b < B; ++b) {
+    const double rep = range_of_means(resample(sensitive)) - range_of_means(resample(stable));
+    reps.push_back(rep);
+    at_most_zero += rep <= 0;
+    at_least_zero += rep >= 0;
+  }
+  std::sort(reps.begin(), reps.end());
+  row.p_claim = (at_most_zero + 1.0) / (B + 1.0);
+  row.p_opp = (at_least_zero + 1.0) / (B + 1.0);
+  row.j["range_stable"] = r_stable;
+  row.j["range_sensitive"] = r_sensitive;
+  row.j["effect"] = {{"range_difference", d},
+                     {"ci95", {stats::quantile_sorted(reps, 0.025), stats::quantile_sorted(reps, 0.975)}},
+                     {"resamples", B}};
+  return row;
+}
+
+std::vector<Row> rows_of(const Reference& ref, const Claim& c, const SampleSource& source) {
+  std::vector<Row> rows;
+  auto guarded = [&](auto&& make, const std::string& env, const std::string& label) {
+    try {
+      rows.push_back(make());
+    } catch (const std::exception& e) {
+      // A claim whose runs failed or whose curves lack a column must not stop the analysis.
+      Row r;
+      r.j = {{"env", env}, {"label", label}, {"test", c.test}};
+      r.unusable_reason = cat("could not be computed: ", e.what());
+      rows.push_back(std::move(r));
+    }
+  };
+  for (const auto& env : c.envs) {
+    switch (c.kind) {
+      case ClaimKind::compare:
+        for (const auto& [b, w] : c.pairs)
+          guarded([&] { return compare_row(ref, c, b, w, env, source); }, env, b + " vs " + w);
+        break;
+      case ClaimKind::sensitivity:
+        guarded([&] { return sensitivity_row(ref, c, env, source); }, env, "sensitivity");
+        break;
+      case ClaimKind::ranking: {
+        for (size_t t = 0; t + 1 < c.order.size(); ++t)
+          for (const auto& a : c.order[t])
+            for (const auto& b : c.order[t + 1])
+              guarded([&] { return compare_row(ref, c, a, b, env, source); }, env, a + " vs " + b);
+        break;
+      }
+      case ClaimKind::value:
+        guarded([&] { return value_row(ref, c, env, source); }, env, c.group);
+        break;
+      case ClaimKind::threshold:
+        guarded([&] { return threshold_row(ref, c, env, source); }, env, c.group);
+        break;
+      case ClaimKind::analytic:
+        break;
+    }
+  }
+  return rows;
+}
+
+std::string fmt_p(double p) {
+  char buf[32];
+  if (p < 1e-4) std::snprintf(buf, sizeof buf, "%.1e", p);
+  else std::snprintf(buf, sizeof buf, "%.4f", p);
+  return buf;
+}
+
+void decide_row(Row& r, double alpha, int family_size, double target_power) {
+  if (!r.usable) {
+    r.verdict = kInconclusive;
+    r.reason = r.unusable_reason;
+    return;
+  }
+  const double pc = r.j.value("p_adjusted", kNaN);
+  const double po = r.j.value("p_opposite_adjusted", kNaN);
+  if (r.ci_rule) {
+    if (std::isfinite(po) && po < alpha) {
+      r.verdict = kNotReproduced;
+      r.reason = cat("the value lies outside the interval (Holm-adjusted p = ", fmt_p(po), ")");
+    } else {
+      r.verdict = kReproduced;
+      r.reason = cat("the interval contains the value (Holm-adjusted p = ", fmt_p(po), ")");
+    }
+    return;
+  }
+  if (std::isfinite(pc) && pc < alpha) {
+    r.verdict = kReproduced;
+    r.reason = cat("claimed direction significant (Holm-adjusted p = ", fmt_p(pc), ")");
+  } else if (std::isfinite(po) && po < alpha) {
+    r.verdict = kNotReproduced;
+    r.reason = cat("the opposite direction is significant (Holm-adjusted p = ", fmt_p(po), ")");
+  } else {
+    r.verdict = kInconclusive;
+    r.reason = cat("neither direction significant (Holm-adjusted p = ", fmt_p(pc), ")");
+    if (r.has_power) {
+      // Seeds needed at the strictest Holm level (alpha / family size), the honest worst case.
+      const double a = alpha / std::max(1, family_size);
+      const auto need = stats::seeds_needed(r.difference, r.std_x, r.std_y, a, target_power);
+      r.j["seeds_needed"] = {{"reached", need.reached}, {"seeds", need.seeds}, {"alpha", a}, {"target_power", target_power}};
+      r.reason += r.difference > 0 && need.reached
+                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed effect (alpha ", alpha,
+                            "), about ", need.seeds, " seeds per group would give ", fmt_p(target_power),
+                            " at alpha/", std::max(1, family_size))
+                      : cat("; the observed effect is not in the claimed direction, so no number of seeds would "
+                            "give power");
+    }
+  }
+}
+
+std::string aggregate(const std::vector<Row>& rows, const std::string& require, std::string& reason) {
+  int rep = 0, notrep = 0;
+  for (const auto& r : rows) {
+    rep += r.verdict == kReproduced;
+    notrep += r.verdict == kNotReproduced;
+  }
+  const int n = static_cast<int>(rows.size());
+  reason = cat(rep, " of ", n, " rows reproduced, ", notrep, " not reproduced");
+  if (n == 0) {
+    reason = "no rows";
+    return kInconclusive;
+  }
+  if (require == "any") {
+    if (rep > 0) return kReproduced;
+    if (notrep == n) return kNotReproduced;
+    return kInconclusive;
+  }
+  if (notrep > 0) return kNotReproduced;
+  if (rep == n) return kReproduced;
+  return kInconclusive;
+}
+
+json claim_header(const Claim& c) {
+  json j = {{"id", c.id}, {"says", c.says}, {"where", c.where}, {"kind", to_string(c.kind)}, {"budgets", c.budgets}};
+  if (!c.note.empty()) j["note"] = c.note;
+  if (!c.metric.empty()) j["metric"] = c.metric;
+  if (!c.test.empty()) j["test"] = c.test;
+  if (!c.direction.empty()) j["direction"] = c.direction;
+  if (!c.envs.empty()) j["envs"] = c.envs;
+  j["require"] = c.require;
+  j["groups"] = c.groups();
+  if (c.kind == ClaimKind::analytic) j["check"] = c.check;
+  return j;
+}
+
+}  // namespace
+
+std::string not_evaluated_because(const std::string& reason) { return "not evaluated: " + reason; }
+
+SampleSource samples_from_runs(const RunIndex& runs) {
+  return [&runs](const std::string& group, const std::string& env, const MetricSpec& m) {
+    GroupSample s;
+    for (const RunRecord* r : runs.select(group, env)) {
+      if (r->status != "complete") {
+        s.excluded.push_back({{"seed", r->seed}, {"status", r->status}, {"message", r->message}});
+        continue;
+      }
+      try {
+        MetricSpec spec = m;
+        spec.total_steps = r->planned_steps;
+        const double v = run_metric(read_curve(r->dir / "curve.csv"), spec);
+        if (!std::isfinite(v)) throw Error("metric is not finite");
+        s.seeds.push_back(r->seed);
+        s.values.push_back(v);
+      } catch (const std::exception& e) {
+        s.excluded.push_back({{"seed", r->seed}, {"status", "unusable"}, {"message", e.what()}});
+      }
+    }
+    return s;
+  };
+}
+
+json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
+  std::vector<Evaluated> all;
+  for (const auto& c : ref.claims) {
+    Evaluated e;
+    e.claim = &c;
+    e.j = claim_header(c);
+    std::vector<std::string> missing;
+    if (c.not_evaluated.empty())
+      for (const auto& g : c.groups()) {
+        const std::string& algo = ref.group(g).algo;
+        if (!ctx.has_algo(algo) && std::find(missing.begin(), missing.end(), algo) == missing.end())
+          missing.push_back(algo);
+      }
+    const bool listed = std::find(c.budgets.begin(), c.budgets.end(), ctx.budget) != c.budgets.end();
+    if (!c.not_evaluated.empty()) {
+      e.fixed_verdict = not_evaluated_because(c.not_evaluated);
+      e.fixed_reason = c.not_evaluated;
+    } else if (!missing.empty()) {
+      e.fixed_reason = cat(missing.size() == 1 ? "algorithm " : "algorithms ", join(missing), " not implemented yet");
+      e.fixed_verdict = not_evaluated_because(e.fixed_reason);
+    } else if (c.kind == ClaimKind::analytic) {
+      if (!c.budgets.empty() && !listed) {
+        e.fixed_verdict = kNotAtBudget;
+        e.fixed_reason = cat("the claim lists budgets ", join(c.budgets));
+      } else {
+        std::optional<json> result;
+        try {
+          result = ctx.checks ? ctx.checks(c.check) : std::nullopt;
+          if (!result) {
+            e.fixed_reason = cat("check ", c.check, " is not available");
+            e.fixed_verdict = not_evaluated_because(e.fixed_reason);
+          } else {
+            e.j["check_result"] = *result;
+            const bool pass = result->value("pass", false);
+            e.fixed_verdict = pass ? kReproduced : kNotReproduced;
+            e.fixed_reason = cat("check ", c.check, pass ? " passes" : " fails");
+          }
+        } catch (const std::exception& ex) {
+          e.fixed_reason = cat("check ", c.check, " could not run: ", ex.what());
+          e.fixed_verdict = not_evaluated_because(e.fixed_reason);
+        }
+      }
+    } else {
+      e.rows = rows_of(ref, c, ctx.samples);
+      e.decidable = listed;
+      if (!listed) {
+        e.fixed_verdict = kNotAtBudget;
+        e.fixed_reason = cat("budget ", ctx.budget, " cannot decide it (decidable at: ", join(c.budgets), ")");
+      }
+    }
+    all.push_back(std::move(e));
+  }
+
+  // Holm over every usable row of every decidable claim, once for the claimed directions and once
+  // for the opposite ones.
+  std::vector<Row*> claim_rows, opp_rows;
+  for (auto& e : all)
+    if (e.decidable)
+      for (auto& r : e.rows)
+        if (r.usable) {
+          if (std::isfinite(r.p_claim)) claim_rows.push_back(&r);
+          if (std::isfinite(r.p_opp)) opp_rows.push_back(&r);
+        }
+  auto adjust = [](std::vector<Row*>& rows, bool claimed) {
+    std::vector<double> p;
+    for (Row* r : rows) p.push_back(claimed ? r->p_claim : r->p_opp);
+    const auto adj = stats::holm_adjust(p);
+    for (size_t i = 0; i < rows.size(); ++i) rows[i]->j[claimed ? "p_adjusted" : "p_opposite_adjusted"] = adj[i];
+  };
+  adjust(claim_rows, true);
+  adjust(opp_rows, false);
+  const int family = static_cast<int>(std::max(claim_rows.size(), opp_rows.size()));
+
+  json claims = json::array();
+  std::map<std::string, int> summary;
+  for (auto& e : all) {
+    for (auto& r : e.rows) {
+      r.j["p"] = finite_or_null(r.p_claim);
+      r.j["p_opposite"] = finite_or_null(r.p_opp);
+      if (e.decidable) {
+        decide_row(r, ref.stats.alpha, family, ref.stats.target_power);
+      } else {
+        r.verdict = e.fixed_verdict;
+        r.reason = r.usable ? "raw p-values shown; not part of the Holm family at this budget" : r.unusable_reason;
+      }
+      r.j["verdict"] = r.verdict;
+      r.j["reason"] = r.reason;
+    }
+    std::string verdict = e.fixed_verdict, reason = e.fixed_reason;
+    if (e.decidable) verdict = aggregate(e.rows, e.claim->require, reason);
+    e.j["verdict"] = verdict;
+    e.j["reason"] = reason;
+    e.j["decidable"] = e.decidable;
+    json rows = json::array();
+    for (auto& r : e.rows) rows.push_back(std::move(r.j));
+    e.j["rows"] = std::move(rows);
+    const std::string key = verdict.rfind("not evaluated", 0) == 0 ? "not evaluated" : verdict;
+    ++summary[key];
+    claims.push_back(std::move(e.j));
+  }
+  return {{"paper", ref.id},
+          {"title", ref.title},
+          {"budget", ctx.budget},
+          {"alpha", ref.stats.alpha},
+          {"target_power", ref.stats.target_power},
+          {"final_k", ref.stats.final_k},
+          {"holm_family_size", family},
+          {"commit", build::git_commit()},
+          {"dirty", build::git_dirty()},
+          {"summary", summary},
+          {"claims", claims}};
+}
+
+}  // namespace rlrepro::replicate

@@ -1,0 +1,53 @@
+#pragma once
+// Every claim of a paper against what was measured at one budget: per claim its rows (one per env,
+// and per compared pair), the per-seed samples each row was decided on, effect sizes, intervals,
+// raw and Holm-adjusted p-values, power, seeds needed and the verdict. The output is the
+// results/<paper>/<budget>/claims.json document; every number in it can be recomputed from the
+// samples it carries.
+//
+// Verdicts (DESIGN.md): reproduced = the claimed direction holds at the family-wise level alpha
+// after Holm over every decidable row of the paper; not reproduced = the opposite direction is
+// significant after Holm (for values: the value lies outside the interval); inconclusive otherwise,
+// with power and seeds needed. A claim that this budget cannot decide is "not evaluated at this
+// budget"; an untestable one "not evaluated: <reason>". Never passed by default.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "replicate/curve.hpp"
+#include "replicate/reference.hpp"
+#include "replicate/run_index.hpp"
+
+namespace rlrepro::replicate {
+
+inline constexpr const char* kReproduced = "reproduced";
+inline constexpr const char* kNotReproduced = "not reproduced";
+inline constexpr const char* kInconclusive = "inconclusive";
+inline constexpr const char* kNotAtBudget = "not evaluated at this budget";
+std::string not_evaluated_because(const std::string& reason);  // "not evaluated: <reason>"
+
+// The per-seed values of one group on one env, and the runs left out (with why).
+struct GroupSample {
+  std::vector<uint64_t> seeds;
+  std::vector<double> values;
+  nlohmann::json excluded = nlohmann::json::array();  // [{seed, status, message}]
+};
+using SampleSource = std::function<GroupSample(const std::string& group, const std::string& env, const MetricSpec&)>;
+SampleSource samples_from_runs(const RunIndex& runs);
+
+// A check's JSON (checks::to_json) by name, or nullopt when no such check exists.
+using CheckRunner = std::function<std::optional<nlohmann::json>(const std::string& name)>;
+
+struct EvaluationContext {
+  std::string budget;
+  std::function<bool(const std::string& algo)> has_algo;
+  SampleSource samples;
+  CheckRunner checks;
+};
+
+nlohmann::json evaluate_claims(const Reference& ref, const EvaluationContext& ctx);
+
+}  // namespace rlrepro::replicate

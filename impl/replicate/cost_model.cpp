@@ -1,0 +1,91 @@
+#include "replicate/cost_model.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "replicate/curve.hpp"
+
+namespace rlrepro::replicate {
+
+namespace fs = std::filesystem;
+
+double table_steps_per_second(const std::string& algo) {
+  // Whole-run env steps/s on one core of the 2-core development machine (DESIGN.md: an off-policy
+  // update at 256-256 / batch 256 runs near 200 updates/s; PPO about 10x cheaper per step; the
+  // random baseline is bound by the simulator). Measured here: spac on InvertedPendulum-v4, 20k
+  // steps, 256-256: 218 steps/s on an idle core, 99 beside a parallel build; spac-mixture on the
+  // multi-goal worlds (100-100, 6k steps): 300-1100 steps/s. Algorithms not listed count as
+  // off-policy at 256-256.
+  static const std::map<std::string, double> table = {
+      {"random", 20000.0}, {"ppo", 2000.0},     {"sac", 180.0},     {"sac-v1", 150.0}, {"spac", 200.0},
+      {"spac-mixture", 500.0},
+      {"eac", 90.0},       {"td3", 280.0},      {"ddpg", 250.0},    {"dqn", 400.0},    {"ddqn", 400.0},
+      {"dueling", 380.0},  {"d3qn", 380.0},
+  };
+  const auto it = table.find(algo);
+  return it == table.end() ? 180.0 : it->second;
+}
+
+CostModel CostModel::from_runs(const fs::path& dir) {
+  CostModel m;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return m;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const fs::path run = entry.path();
+    try {
+      if (!fs::exists(run / "config.json") || !fs::exists(run / "timing.csv")) continue;
+      const auto config = nlohmann::json::parse(read_file(run / "config.json"));
+      const Curve timing = read_curve(run / "timing.csv");
+      if (timing.rows() == 0) continue;
+      const double steps = timing.column("env_step").back();
+      const double wall = timing.column("wall_s").back();
+      if (steps > 0 && wall > 0)
+        m.add_measurement(TrainSpec::from_json(config.at("spec")), steps / wall);
+    } catch (const std::exception&) {
+      continue;  // an unreadable old run only loses its measurement
+    }
+  }
+  return m;
+}
+
+namespace {
+std::string cost_key(const TrainSpec& spec) {
+  std::string key = spec.algo + "|" + spec.env;
+  for (const auto& o : spec.overrides) key += "|" + o;
+  for (const auto& [k, v] : spec.env_options) key += "|" + k + "=" + std::to_string(v);
+  return key;
+}
+}  // namespace
+
+void CostModel::add_measurement(const TrainSpec& spec, double sps) {
+  auto& s = sums_[cost_key(spec)];
+  s.first += sps;
+  s.second += 1;
+}
+
+bool CostModel::measured(const TrainSpec& spec) const { return sums_.count(cost_key(spec)) > 0; }
+
+double CostModel::steps_per_second(const TrainSpec& spec) const {
+  const auto it = sums_.find(cost_key(spec));
+  if (it != sums_.end()) return it->second.first / it->second.second;
+  return table_steps_per_second(spec.algo);
+}
+
+double CostModel::estimate_seconds(const TrainSpec& spec) const {
+  return static_cast<double>(spec.steps) / steps_per_second(spec);
+}
+
+std::string format_duration(double s) {
+  char buf[64];
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh %02ldm", t / 3600, (t % 3600) / 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm %02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+
+}  // namespace rlrepro::replicate

@@ -1,0 +1,34 @@
+#pragma once
+// A run's curve.csv (one row per evaluation; see impl/train/trainer.hpp) as columns of numbers,
+// and the per-run metrics a claim is decided on (definitions in reference/SCHEMA.md).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rlrepro::replicate {
+
+struct Curve {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  // columns[i][row]; "nan" cells are NaN
+
+  size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
+  bool has(const std::string& name) const;
+  const std::vector<double>& column(const std::string& name) const;  // Error naming the known columns
+};
+
+Curve parse_curve_csv(const std::string& text, const std::string& source);
+Curve read_curve(const std::filesystem::path& csv);
+
+struct MetricSpec {
+  std::string metric;  // final_return | auc | steps_to_threshold | max_return | mean_q | loss_variance | diagnostic:<col>
+  int final_k = 5;
+  std::optional<double> threshold;
+  std::string column;          // mean_q / loss_variance
+  int64_t total_steps = 0;     // censoring value of steps_to_threshold
+};
+
+// One number for one run; Error (naming the column or the reason) when the curve cannot give it.
+double run_metric(const Curve& curve, const MetricSpec& spec);
+
+}  // namespace rlrepro::replicate

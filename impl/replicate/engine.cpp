@@ -1,0 +1,396 @@
+#include "replicate/engine.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/error.hpp"
+#include "replicate/console_progress.hpp"
+#include "replicate/cost_model.hpp"
+#include "replicate/report_writer.hpp"
+#include "replicate/run_index.hpp"
+
+namespace rlrepro::replicate {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+bool is_source_dir(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p / "reference", ec) && fs::exists(p / "CMakeLists.txt", ec);
+}
+
+std::string host_name() {
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  return host;
+}
+
+// Runs a program to completion with stdout and stderr appended to `log`; returns its exit status
+// (or -1 when it could not be started or was killed).
+int run_program(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::close(fd);
+    }
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+json read_json_or_null(const fs::path& p) {
+  if (!fs::exists(p)) return nullptr;
+  return json::parse(read_file(p));
+}
+
+std::string run_label(const PlannedRun& r) { return cat(r.group, " on ", r.env, " seed ", r.seed); }
+
+std::string budget_cost_line(const Reference& ref, const std::string& budget, const EnginePaths& paths) {
+  try {
+    const GridPlan plan = expand_grid(ref, budget, paths.runs);
+    const CostModel cost = CostModel::from_runs(paths.runs / ref.id);
+    double total = 0;
+    const auto unique = plan.unique_runs();
+    for (const PlannedRun* r : unique) total += cost.estimate_seconds(r->spec);
+    std::string line = cat(unique.size(), " runs, about ", format_duration(total), " of single-core compute (",
+                           format_duration(total / 2), " on 2 cores)");
+    if (!plan.skipped_groups.empty()) line += cat("; skips ", join(plan.skipped_groups), " (not implemented)");
+    return line;
+  } catch (const std::exception& e) {
+    return cat("cost unknown: ", e.what());
+  }
+}
+
+}  // namespace
+
+fs::path locate_source_dir() {
+  std::vector<std::string> tried;
+  if (const char* env = std::getenv("RLREPRO_SOURCE_DIR"); env && *env) {
+    if (is_source_dir(env)) return fs::weakly_canonical(env);
+    tried.push_back(cat(env, " (RLREPRO_SOURCE_DIR)"));
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path up = exe.parent_path().parent_path().parent_path();  // build/bin/rlrepro -> source
+    if (is_source_dir(up)) return up;
+    tried.push_back(cat(up.string(), " (the binary's ../..)"));
+  }
+  for (fs::path p = fs::current_path(); ; p = p.parent_path()) {
+    if (is_source_dir(p)) return p;
+    tried.push_back(p.string());
+    if (p == p.parent_path()) break;
+  }
+  fail("cannot find the rlrepro source tree (a folder with reference/ and CMakeLists.txt); tried: ", join(tried),
+       ". Set RLREPRO_SOURCE_DIR.");
+}
+
+EnginePaths default_paths(const fs::path& source) {
+  return {source, source / "runs", source / "results", source / "reports"};
+}
+
+std::vector<std::string> list_papers(const fs::path& source) {
+  std::vector<std::string> ids;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(source / "reference", ec))
+    if (e.path().extension() == ".toml") ids.push_back(e.path().stem().string());
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+Reference load_paper(const EnginePaths& paths, const std::string& paper) {
+  const fs::path file = paths.source / "reference" / (paper + ".toml");
+  if (!fs::exists(file))
+    fail("no reference file for paper '", paper, "' (", file.string(), "); papers: ", join(list_papers(paths.source)));
+  return load_reference(file);
+}
+
+fs::path results_dir(const EnginePaths& paths, const std::string& paper, const std::string& budget) {
+  return paths.results / paper / budget;
+}
+
+fs::path report_file(const EnginePaths& paths, const std::string& paper, const std::string& budget) {
+  return budget == "smoke" ? paths.reports / "smoke" / (paper + ".md") : paths.reports / (paper + ".md");
+}
+
+std::vector<RunJob> jobs_for(const GridPlan& plan, const CostModel& cost) {
+  std::vector<RunJob> jobs;
+  for (const PlannedRun* r : plan.unique_runs())
+    jobs.push_back({run_label(*r), r->spec, r->dir, cost.estimate_seconds(r->spec)});
+  return jobs;
+}
+
+std::string describe_plan(const Reference& ref, const GridPlan& plan, const CostModel& cost, int jobs) {
+  std::ostringstream out;
+  out << "paper " << ref.id << " (" << ref.title << "), budget " << plan.budget << "\n";
+  const Budget& b = ref.budget(plan.budget);
+  if (!b.description.empty()) out << "  " << b.description << "\n";
+  out << "  group            env                          seeds  steps     est/run   source of estimate  done\n";
+  struct Line {
+    std::string group, env;
+    int seeds = 0, done = 0;
+    int64_t steps = 0;
+    double est = 0;
+    bool measured = false;
+  };
+  std::vector<Line> lines;
+  double total = 0, todo = 0;
+  const auto unique = plan.unique_runs();
+  for (const PlannedRun* r : unique) {
+    auto it = std::find_if(lines.begin(), lines.end(), [&](const Line& l) { return l.group == r->group && l.env == r->env; });
+    if (it == lines.end()) {
+      lines.push_back({r->group, r->env, 0, 0, r->spec.steps, cost.estimate_seconds(r->spec), cost.measured(r->spec)});
+      it = lines.end() - 1;
+    }
+    ++it->seeds;
+    const double s = cost.estimate_seconds(r->spec);
+    total += s;
+    if (fs::exists(r->dir / "final.json")) ++it->done;
+    else todo += s;
+  }
+  for (const auto& l : lines) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "  %-16s %-28s %5d  %-9lld %-9s %-19s %d/%d\n", l.group.c_str(), l.env.c_str(), l.seeds,
+                  static_cast<long long>(l.steps), format_duration(l.est).c_str(),
+                  l.measured ? "measured here" : "table (cost_model)", l.done, l.seeds);
+    out << buf;
+  }
+  // Groups whose specs equal another group's (same algorithm and settings) reuse its runs.
+  std::map<std::string, std::string> owner_of_hash;
+  for (const PlannedRun* r : unique) owner_of_hash[r->hash] = r->group;
+  std::set<std::pair<std::string, std::string>> shared;
+  for (const auto& r : plan.runs)
+    if (owner_of_hash[r.hash] != r.group) shared.insert({r.group, owner_of_hash[r.hash]});
+  for (const auto& [g, owner] : shared) out << "  shared: group " << g << " reuses the runs of " << owner << " (same spec)\n";
+  for (const auto& g : plan.skipped_groups)
+    out << "  skipped: group " << g << " (algorithm " << ref.group(g).algo << " not implemented yet)\n";
+  out << "  " << unique.size() << " runs, about " << format_duration(total) << " of single-core compute; "
+      << format_duration(todo) << " still to run, about " << format_duration(todo / std::max(1, jobs)) << " with "
+      << jobs << " jobs\n";
+  return out.str();
+}
+
+int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* executor, const CheckRunner& checks,
+              std::ostream& out) {
+  const Reference ref = load_paper(paths, opt.paper);
+  const GridPlan plan = expand_grid(ref, opt.budget, paths.runs);
+  const CostModel cost = CostModel::from_runs(paths.runs / ref.id);
+  out << describe_plan(ref, plan, cost, opt.jobs) << std::flush;
+  if (opt.dry_run) return 0;
+  if (!executor) fail("replicate: no executor");
+
+  std::vector<RunJob> all = jobs_for(plan, cost), todo;
+  for (auto& j : all)
+    if (!fs::exists(j.dir / "final.json")) todo.push_back(j);
+  out << "[replicate] " << all.size() - todo.size() << " of " << all.size() << " runs already complete; running "
+      << todo.size() << " with the " << executor->name() << " executor (" << opt.jobs << " jobs)\n"
+      << std::flush;
+  const auto t0 = std::chrono::steady_clock::now();
+  ConsoleProgress progress(todo, opt.jobs, all.size() - todo.size(), out);
+  const std::vector<JobOutcome> outcomes = executor->run_all(todo, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::map<std::string, int> counts;
+  for (const auto& o : outcomes) ++counts[o.status];
+  const fs::path rdir = results_dir(paths, ref.id, opt.budget);
+  fs::create_directories(rdir);
+  write_file_atomic(rdir / "execution.json", json{{"executor", executor->name()},
+                                                  {"jobs", opt.jobs},
+                                                  {"host", host_name()},
+                                                  {"wall_s", wall},
+                                                  {"runs_total", all.size()},
+                                                  {"runs_executed", todo.size()},
+                                                  {"outcomes", counts},
+                                                  {"commit", build::git_commit()}}
+                                                 .dump(2) + "\n");
+  int not_complete = 0;
+  for (const auto& o : outcomes) not_complete += o.status != "complete";
+  out << "[replicate] executed " << todo.size() << " runs in " << format_duration(wall);
+  for (const auto& [k, v] : counts) out << "; " << v << " " << k;
+  out << "\n";
+
+  analyze(paths, ref.id, opt.budget, checks, out);
+  if (opt.report) report(paths, ref.id, opt.budget, opt.figures, out);
+  return not_complete;
+}
+
+json analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget, const CheckRunner& checks,
+             std::ostream& out) {
+  const Reference ref = load_paper(paths, paper);
+  const RegistryView registry = live_registry();
+  const GridPlan plan = expand_grid(ref, budget, paths.runs, registry);
+  const RunIndex index = RunIndex::scan(plan);
+  EvaluationContext ctx;
+  ctx.budget = budget;
+  ctx.has_algo = registry.has_algo;
+  ctx.samples = samples_from_runs(index);
+  ctx.checks = checks;
+  const json claims = evaluate_claims(ref, ctx);
+
+  // Per-seed curves for the figures, so the results folder is all the plotting script needs.
+  json curves = json::array();
+  for (const auto& r : index.runs) {
+    if (!fs::exists(r.dir / "curve.csv")) continue;
+    try {
+      const Curve c = read_curve(r.dir / "curve.csv");
+      json cols = json::object();
+      for (size_t i = 0; i < c.names.size(); ++i) {
+        json col = json::array();
+        for (double v : c.columns[i]) col.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+        cols[c.names[i]] = col;
+      }
+      curves.push_back({{"group", r.group},
+                        {"label", ref.group(r.group).label},
+                        {"algo", r.algo},
+                        {"env", r.env},
+                        {"seed", r.seed},
+                        {"status", r.status},
+                        {"columns", cols}});
+    } catch (const std::exception& e) {
+      out << "[analyze] skipping the curve of " << r.dir.string() << ": " << e.what() << "\n";
+    }
+  }
+  const fs::path dir = results_dir(paths, paper, budget);
+  fs::create_directories(dir);
+  write_file_atomic(dir / "claims.json", claims.dump(2) + "\n");
+  write_file_atomic(dir / "runs.json", index.to_json().dump(2) + "\n");
+  write_file_atomic(dir / "curves.json", curves.dump() + "\n");
+  out << "[analyze] " << paper << " at " << budget << ":";
+  for (const auto& [k, v] : claims["summary"].items()) out << " " << v.get<int>() << " " << k << ";";
+  out << " -> " << (dir / "claims.json").string() << "\n";
+  return claims;
+}
+
+fs::path report(const EnginePaths& paths, const std::string& paper, const std::string& budget, bool figures,
+                std::ostream& out) {
+  const Reference ref = load_paper(paths, paper);
+  const fs::path dir = results_dir(paths, paper, budget);
+  if (!fs::exists(dir / "claims.json"))
+    fail("no results for ", paper, " at budget ", budget, " (", (dir / "claims.json").string(),
+         "); run `rlrepro analyze --paper ", paper, " --budget ", budget, "` first");
+  ReportInputs in;
+  in.claims = json::parse(read_file(dir / "claims.json"));
+  in.runs = read_json_or_null(dir / "runs.json");
+  in.execution = read_json_or_null(dir / "execution.json");
+  const fs::path md = report_file(paths, paper, budget);
+  const fs::path fig_dir = md.parent_path() / "figures" / paper;
+  fs::create_directories(md.parent_path());
+
+  if (figures) {
+    const fs::path script = paths.source / "reports" / "scripts" / "plot_results.py";
+    const fs::path python = "/usr/bin/python3";
+    if (!fs::exists(python) || !fs::exists(script)) {
+      in.figures_note = cat("Figures not drawn: ", fs::exists(python) ? script.string() : python.string(), " is missing.");
+    } else {
+      fs::create_directories(fig_dir);
+      for (const auto& e : fs::directory_iterator(fig_dir))
+        if (e.path().extension() == ".png") fs::remove(e.path());
+      // The multi-goal worlds' reward maps (SPAC Fig. 1a/c), drawn beside the curves.
+      std::error_code ec;
+      const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+      std::set<std::string> envs;
+      if (ref.has_budget(budget))
+        for (const auto& blk : ref.budget(budget).grid)
+          for (const auto& env : blk.envs)
+            if (env.rfind("MultiGoal", 0) == 0) envs.insert(env);
+      for (const auto& env : envs)
+        if (!ec && run_program({self.string(), "env", "reward-map", "--env", env, "--grid", "71", "--out",
+                                (dir / ("reward_map_" + env + ".csv")).string()},
+                               dir / "reward_map.log") != 0)
+          out << "[report] no reward map for " << env << " (see " << (dir / "reward_map.log").string() << ")\n";
+      // A snapshot of each MuJoCo task (OSMesa renderer, the nominal start state).
+      std::set<std::string> mujoco_envs;
+      if (ref.has_budget(budget))
+        for (const auto& blk : ref.budget(budget).grid)
+          for (const auto& env : blk.envs)
+            if (env.size() > 3 && env.compare(env.size() - 3, 3, "-v4") == 0) mujoco_envs.insert(env);
+      for (const auto& env : mujoco_envs) {
+        const fs::path frames = dir / "snapshots" / env;
+        if (!ec && run_program({self.string(), "env", "render", "--env", env, "--steps", "1", "--every", "1",
+                                "--reset-noise-scale", "0", "--out", frames.string()},
+                               dir / "render.log") == 0 &&
+            fs::exists(frames / "frame_00000.png")) {
+          fs::copy_file(frames / "frame_00000.png", fig_dir / ("snapshot_" + env + ".png"),
+                        fs::copy_options::overwrite_existing);
+          in.figures.push_back({(fs::path("figures") / paper / ("snapshot_" + env + ".png")).string(),
+                                cat(env, " at its nominal start state (MuJoCo, OSMesa renderer)")});
+        }
+      }
+      const int rc = run_program({python.string(), script.string(), "--results", dir.string(), "--out", fig_dir.string()},
+                                 dir / "plot.log");
+      if (rc != 0) {
+        std::string log;
+        try {
+          log = read_file(dir / "plot.log");
+        } catch (const Error&) {
+        }
+        if (log.size() > 600) log = log.substr(log.size() - 600);
+        in.figures_note = cat("Figures not drawn: the plotting script failed (exit ", rc, "): ", log);
+        out << "[report] " << in.figures_note << "\n";
+      } else if (fs::exists(fig_dir / "figures.json")) {
+        for (const auto& f : json::parse(read_file(fig_dir / "figures.json")))
+          in.figures.push_back({(fs::path("figures") / paper / f.at("file").get<std::string>()).string(),
+                                f.value("caption", "")});
+      }
+    }
+  } else {
+    in.figures_note = "Figures not drawn (--no-figures).";
+  }
+  for (const auto& b : ref.budgets) in.budget_costs.emplace_back(b.name, budget_cost_line(ref, b.name, paths));
+  write_file_atomic(md, render_report(ref, in));
+  out << "[report] " << md.string() << "\n";
+
+  // The index of every paper's verdicts found in results/.
+  std::vector<IndexEntry> entries;
+  std::error_code ec;
+  for (const auto& pdir : fs::directory_iterator(paths.results, ec)) {
+    if (!pdir.is_directory()) continue;
+    for (const auto& bdir : fs::directory_iterator(pdir.path(), ec)) {
+      if (!fs::exists(bdir.path() / "claims.json")) continue;
+      try {
+        IndexEntry e;
+        e.claims = json::parse(read_file(bdir.path() / "claims.json"));
+        e.report_link = fs::relative(report_file(paths, pdir.path().filename().string(), bdir.path().filename().string()),
+                                     paths.reports)
+                            .string();
+        entries.push_back(std::move(e));
+      } catch (const std::exception&) {
+        continue;
+      }
+    }
+  }
+  std::sort(entries.begin(), entries.end(), [](const IndexEntry& a, const IndexEntry& b) {
+    return std::make_pair(a.claims.value("paper", ""), a.claims.value("budget", "")) <
+           std::make_pair(b.claims.value("paper", ""), b.claims.value("budget", ""));
+  });
+  write_file_atomic(paths.reports / "README.md", render_index(entries));
+  return md;
+}
+
+}  // namespace rlrepro::replicate

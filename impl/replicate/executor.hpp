@@ -1,0 +1,53 @@
+#pragma once
+// Executors run train specs; the engine only hands them jobs and hears back outcomes. Every job is
+// the single-run entry point `rlrepro train ... --resume --quiet` (train_arguments), so a local
+// process pool and a cluster executor (Slurm: one array task per job) run exactly the same thing,
+// a crash takes down only its own run, and an interrupted run continues from its checkpoint.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "train/trainer.hpp"
+
+namespace rlrepro::replicate {
+
+// The executor's note in a run folder when the train process died without writing final.json.
+inline constexpr const char* kCrashFile = "crash.json";
+
+struct RunJob {
+  std::string label;  // "sac on Hopper-v4 seed 3"
+  TrainSpec spec;
+  std::filesystem::path dir;
+  double estimated_s = 0.0;
+};
+
+struct JobOutcome {
+  std::string status;  // complete | diverged | failed (final.json) | crashed (no final.json) | busy (locked)
+  std::string message;
+  double wall_s = 0.0;  // wall clock of this attempt
+};
+
+// Arguments after the program name: train --algo A --env E ... --out DIR --resume --quiet.
+std::vector<std::string> train_arguments(const RunJob& job);
+
+class ExecutionObserver {
+ public:
+  virtual ~ExecutionObserver() = default;
+  virtual void started(size_t job) = 0;
+  virtual void finished(size_t job, const JobOutcome& outcome) = 0;
+  virtual void heartbeat() {}  // called about once a second while jobs run
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual std::string name() const = 0;
+  // Runs every job (each to completion, failure or crash) and returns one outcome per job.
+  virtual std::vector<JobOutcome> run_all(const std::vector<RunJob>& jobs, ExecutionObserver& observer) = 0;
+};
+
+// Reads a finished attempt's folder: final.json's status, or "crashed" (and writes crash.json with
+// the exit status and the tail of train.log) when the process left none.
+JobOutcome collect_outcome(const RunJob& job, int wait_status, double wall_s);
+
+}  // namespace rlrepro::replicate

@@ -1,0 +1,138 @@
+#pragma once
+// A paper's reference file (reference/<id>.toml, schema in reference/SCHEMA.md): its claims, its
+// own numbers, context numbers from the field, the named algorithm configurations ("groups") and
+// the run grid of each budget. The loader checks everything it can before a single run starts and
+// names file, line and key in every error.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rlrepro::replicate {
+
+// One `--set key=value` with where the value comes from.
+struct Setting {
+  std::string key;
+  std::string value;   // as typed after --set (lists "256,256")
+  std::string source;  // paper section, source code, or why (budget overrides)
+};
+
+struct Group {
+  std::string name;
+  std::string algo;
+  std::string label;  // legend text
+  std::vector<Setting> settings;
+  int line = 0;
+};
+
+struct GridBlock {
+  std::vector<std::string> groups;
+  std::vector<std::string> envs;
+  std::vector<uint64_t> seeds;
+  int64_t steps = 0;
+  int64_t eval_every = 0;
+  int eval_episodes = 0;
+  int64_t checkpoint_every = 0;
+  std::map<std::string, double> env_options;
+  int line = 0;
+};
+
+struct BudgetOverride {
+  std::vector<std::string> groups;
+  std::vector<Setting> settings;  // each carries the override's `source`
+  int line = 0;
+};
+
+struct Budget {
+  std::string name;
+  std::string description;
+  std::vector<GridBlock> grid;
+  std::vector<BudgetOverride> overrides;
+  int line = 0;
+  bool covers(const std::string& group, const std::string& env) const;
+};
+
+enum class ClaimKind { compare, ranking, value, threshold, analytic, sensitivity };
+std::string to_string(ClaimKind kind);
+
+struct Claim {
+  std::string id, says, where, note;
+  ClaimKind kind = ClaimKind::compare;
+  std::vector<std::string> budgets;
+  std::string not_evaluated;  // non-empty: untestable here, with the reason
+  std::vector<std::string> envs;
+  std::string metric;
+  std::string test;             // resolved default when the file leaves it out
+  std::string require = "all";  // all | any
+  int final_k = 0;              // 0: the paper's [stats] final_k
+  std::optional<double> threshold;  // steps_to_threshold
+  std::string column;               // mean_q / loss_variance column (resolved default)
+  // compare: better vs each of worse, or explicit (better, worse) pairs
+  std::string better;
+  std::vector<std::string> worse;
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::string direction;  // higher | lower (resolved default)
+  // ranking: tiers, best first
+  std::vector<std::vector<std::string>> order;
+  // value / threshold
+  std::string group;
+  std::map<std::string, double> values;  // env -> the paper's value
+  std::string value_label;
+  std::optional<double> tolerance, tolerance_rel;
+  std::string op;  // ">" or "<"
+  double bound = 0.0;
+  // analytic
+  std::string check;
+  // sensitivity: the spread of the metric across `stable`'s groups is smaller than across `sensitive`'s
+  std::vector<std::string> stable, sensitive;
+  int line = 0;
+
+  std::vector<std::string> groups() const;  // every group the claim needs, in order of mention
+};
+
+struct PaperNumber {
+  std::string where, what, algo, env, note;
+  double value = 0.0;
+  std::optional<double> std, n, steps;
+};
+
+struct ContextNumber {
+  std::string source, protocol, algo, env;
+  double value = 0.0;
+  std::optional<double> std, n, steps;
+};
+
+struct StatsSettings {
+  double alpha = 0.05;
+  double target_power = 0.8;
+  int final_k = 5;
+  int bootstrap_resamples = 10000;
+};
+
+struct Reference {
+  std::string file;  // as given to the loader (for messages)
+  std::string id, title, authors, seed_file;
+  std::vector<std::string> deviations;
+  StatsSettings stats;
+  std::vector<Group> groups;
+  std::vector<Budget> budgets;  // in file order
+  std::vector<Claim> claims;
+  std::vector<PaperNumber> paper_numbers;
+  std::vector<ContextNumber> context;
+
+  const Group& group(const std::string& name) const;    // Error listing the names
+  const Budget& budget(const std::string& name) const;  // Error listing the names
+  bool has_budget(const std::string& name) const;
+};
+
+// `source` names the text in errors ("reference/spac.toml"); when `expected_id` is given the
+// paper's id must equal it (the file name).
+Reference parse_reference(const std::string& text, const std::string& source, const std::string& expected_id = "");
+Reference load_reference(const std::filesystem::path& file);  // expected_id = the file's stem
+
+// Metric names the engine computes (see SCHEMA.md); `diagnostic:<column>` is accepted as well.
+bool is_known_metric(const std::string& metric);
+
+}  // namespace rlrepro::replicate

@@ -1,0 +1,364 @@
+#include "replicate/report_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "replicate/cost_model.hpp"
+
+namespace rlrepro::replicate {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kNaNd = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  char buf[48];
+  if (!std::isfinite(v)) return "n/a";
+  const double a = std::fabs(v);
+  if (a != 0 && (a >= 1e6 || a < 1e-3)) std::snprintf(buf, sizeof buf, "%.3g", v);
+  else if (a >= 100) std::snprintf(buf, sizeof buf, "%.1f", v);
+  else std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string pval(const json& p) {
+  if (!p.is_number()) return "n/a";
+  const double v = p.get<double>();
+  char buf[32];
+  if (v < 1e-4) std::snprintf(buf, sizeof buf, "%.1e", v);
+  else std::snprintf(buf, sizeof buf, "%.4f", v);
+  return buf;
+}
+
+// Table cells must not break the Markdown table.
+std::string cell(std::string s) {
+  for (size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\|");
+  for (auto& c : s)
+    if (c == '\n') c = ' ';
+  return s;
+}
+
+std::string test_name(const std::string& t) {
+  if (t == "welch_one_sided") return "Welch one-sided";
+  if (t == "mann_whitney") return "Mann-Whitney one-sided";
+  if (t == "ci_contains") return "95% t-interval contains value";
+  if (t == "equivalence") return "equivalence (TOST)";
+  if (t == "t_one_sample") return "one-sample t, one-sided";
+  if (t == "check") return "analytic check";
+  if (t == "bootstrap_range") return "bootstrap of the range difference, one-sided";
+  return t;
+}
+
+bool is_not_evaluated(const std::string& v) { return v.rfind("not evaluated", 0) == 0; }
+
+std::string verdict_cell(const std::string& v) {
+  if (v == "reproduced") return "**reproduced**";
+  if (v == "not reproduced") return "**not reproduced**";
+  return v;
+}
+
+std::string measured_cell(const json& row) {
+  if (row.contains("stable")) {
+    std::string s = "range " + num(row.value("range_sensitive", kNaNd)) + " (";
+    bool first = true;
+    for (const auto& g : row["sensitive"]) {
+      s += (first ? "" : "; ") + format_measurement(g);
+      first = false;
+    }
+    s += ") vs range " + num(row.value("range_stable", kNaNd)) + " (";
+    first = true;
+    for (const auto& g : row["stable"]) {
+      s += (first ? "" : "; ") + format_measurement(g);
+      first = false;
+    }
+    return s + ")";
+  }
+  if (row.contains("better"))
+    return format_measurement(row["better"]) + "; " + format_measurement(row["worse"]);
+  if (row.contains("sample")) return format_measurement(row["sample"]);
+  return "—";
+}
+
+std::string test_cell(const json& row, bool decidable) {
+  std::string out = test_name(row.value("test", ""));
+  if (decidable) {
+    if (row.contains("p_adjusted")) out += ", p = " + pval(row["p_adjusted"]);
+    else if (row.contains("p_opposite_adjusted")) out += ", p(value) = " + pval(row["p_opposite_adjusted"]);
+    if (row.value("p", json()).is_number()) out += " (raw " + pval(row["p"]) + ")";
+  } else if (row.value("p", json()).is_number()) {
+    out += ", raw p = " + pval(row["p"]) + " (not tested at this budget)";
+  } else if (row.value("p_opposite", json()).is_number()) {
+    out += ", raw p(value) = " + pval(row["p_opposite"]) + " (not tested at this budget)";
+  }
+  return out;
+}
+
+std::string says_cell(const json& claim, const json& row, bool first) {
+  // Built with cat(): GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+.
+  std::string s = row.value("label", "");
+  if (claim.contains("metric")) s = cat(s, " (", claim["metric"].get<std::string>(), ")");
+  if (first) s = cat("\"", claim.value("says", ""), "\" (", claim.value("where", ""), "): ", s);
+  return s;
+}
+
+}  // namespace
+
+std::string format_measurement(const json& s) {
+  const std::string who = s.value("group", "");
+  const size_t n = s.value("n", size_t{0});
+  std::string out = who.empty() ? "" : who + " ";
+  if (n == 0) out += "no usable runs";
+  else if (s.contains("ci95") && s["ci95"].is_array()) {
+    const double lo = s["ci95"][0].get<double>(), hi = s["ci95"][1].get<double>();
+    out += num(s["mean"].get<double>()) + " ± " + num((hi - lo) / 2) + " (" + std::to_string(n) + ")";
+  } else {
+    out += num(s["mean"].get<double>()) + " (" + std::to_string(n) + ")";
+  }
+  // Runs not made yet are not failures; say which is which.
+  size_t not_run = 0, left_out = 0;
+  if (s.contains("excluded"))
+    for (const auto& e : s["excluded"]) (e.value("status", "") == "missing" ? not_run : left_out) += 1;
+  if (left_out) out += ", " + std::to_string(left_out) + " run(s) left out";
+  if (not_run) out += ", " + std::to_string(not_run) + " not run yet";
+  return out;
+}
+
+std::string render_report(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  const std::string budget = c.value("budget", "");
+  std::ostringstream md;
+  md << "# " << ref.title << "\n\n";
+  md << "Replication report for `" << ref.id << "` at budget **" << budget << "**";
+  const Budget* b = ref.has_budget(budget) ? &ref.budget(budget) : nullptr;
+  if (b && !b->description.empty()) md << " (" << b->description << ")";
+  md << ". Generated by `rlrepro report` from `results/" << ref.id << "/" << budget
+     << "/claims.json`, analysed at commit `" << c.value("commit", "?") << "`"
+     << (c.value("dirty", false) ? " (uncommitted changes)" : "") << ". Every number below was measured at this budget;"
+     << " the paper's text is `" << ref.seed_file << "`.\n\n";
+
+  // Verdict summary.
+  md << "## Verdicts\n\n";
+  std::map<std::string, int> counts;
+  for (const auto& cl : c["claims"]) {
+    const std::string v = cl.value("verdict", "");
+    ++counts[is_not_evaluated(v) && v != "not evaluated at this budget" ? "not evaluated (untestable here)" : v];
+  }
+  md << "| verdict | claims |\n|---|---|\n";
+  for (const std::string v : {"reproduced", "not reproduced", "inconclusive", "not evaluated at this budget",
+                              "not evaluated (untestable here)"})
+    md << "| " << v << " | " << (counts.count(v) ? counts[v] : 0) << " |\n";
+  md << "\nFamily-wise alpha " << c.value("alpha", 0.05) << ", Holm–Bonferroni over the "
+     << c.value("holm_family_size", 0) << " tested comparisons of this budget.\n\n";
+  md << "| claim | where | verdict | why |\n|---|---|---|---|\n";
+  for (const auto& cl : c["claims"])
+    md << "| " << cl.value("id", "") << " | " << cell(cl.value("where", "")) << " | "
+       << verdict_cell(cl.value("verdict", "")) << " | " << cell(cl.value("reason", "")) << " |\n";
+
+  // Claim table.
+  md << "\n## Claims against measurements\n\n";
+  md << "| claim | the paper says | we measured (mean ± 95% CI, n seeds) | test (Holm-adjusted p) | verdict |\n"
+        "|---|---|---|---|---|\n";
+  for (const auto& cl : c["claims"]) {
+    const bool decidable = cl.value("decidable", false);
+    const auto& rows = cl["rows"];
+    if (rows.empty()) {
+      if (cl.value("kind", "") == "analytic" && cl.contains("check_result")) {
+        const auto& r = cl["check_result"];
+        int pass = 0, total = 0;
+        for (const auto& p : r.value("parts", json::array())) {
+          ++total;
+          pass += p.value("pass", false);
+        }
+        md << "| " << cl.value("id", "") << " | \"" << cell(cl.value("says", "")) << "\" (" << cell(cl.value("where", ""))
+           << ") | check `" << cl.value("check", "") << "`: " << pass << " of " << total << " parts pass | "
+           << test_name("check") << " | " << verdict_cell(cl.value("verdict", "")) << " |\n";
+      } else {
+        md << "| " << cl.value("id", "") << " | \"" << cell(cl.value("says", "")) << "\" (" << cell(cl.value("where", ""))
+           << ") | — | — | " << cell(cl.value("verdict", "")) << " |\n";
+      }
+      continue;
+    }
+    bool first = true;
+    for (const auto& row : rows) {
+      md << "| " << cl.value("id", "") << ", " << row.value("env", "") << " | " << cell(says_cell(cl, row, first)) << " | "
+         << cell(measured_cell(row)) << " | " << cell(test_cell(row, decidable)) << " | "
+         << verdict_cell(row.value("verdict", "")) << " |\n";
+      first = false;
+    }
+  }
+  // What it would take to decide the inconclusive rows.
+  std::vector<std::string> notes;
+  for (const auto& cl : c["claims"])
+    for (const auto& row : cl["rows"])
+      if (row.value("verdict", "") == "inconclusive")
+        notes.push_back(cl.value("id", "") + ", " + row.value("env", "") + ", " + row.value("label", "") + ": " +
+                        row.value("reason", ""));
+  if (!notes.empty()) {
+    md << "\nInconclusive rows (power at the observed effect; seeds per group for " << c.value("target_power", 0.8)
+       << " power at the strictest Holm level):\n\n";
+    for (const auto& n : notes) md << "- " << n << "\n";
+  }
+
+  // Figures.
+  md << "\n## Figures\n\n";
+  if (in.figures.empty()) md << (in.figures_note.empty() ? "No figures." : in.figures_note) << "\n";
+  for (const auto& f : in.figures) md << "![" << f.caption << "](" << f.path << ")\n\n*" << f.caption << "*\n\n";
+
+  // Analytic checks.
+  bool any_check = false;
+  for (const auto& cl : c["claims"]) any_check |= cl.contains("check_result");
+  if (any_check) {
+    md << "\n## Analytic checks\n\n| check | claim | part | expected | measured | tolerance | pass |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (const auto& cl : c["claims"]) {
+      if (!cl.contains("check_result")) continue;
+      const auto& r = cl["check_result"];
+      for (const auto& p : r.value("parts", json::array()))
+        md << "| " << r.value("name", "") << " | " << cl.value("id", "") << " | " << cell(p.value("what", "")) << " | "
+           << cell(p.value("expected", json()).dump()) << " | " << cell(p.value("measured", json()).dump()) << " | "
+           << cell(p.value("tolerance", json()).dump()) << " | " << (p.value("pass", false) ? "yes" : "**no**") << " |\n";
+    }
+  }
+
+  // Runs and runtime.
+  md << "\n## Runs\n\n";
+  std::map<std::string, int> status;
+  double wall = 0;
+  std::set<std::string> commits;
+  std::vector<std::string> failures;
+  const json run_list = in.runs.is_object() ? in.runs.value("runs", json::array()) : json::array();
+  std::set<std::string> seen_hashes;
+  size_t unique_runs = 0;
+  for (const auto& r : run_list) {
+    // Groups with identical settings share runs; count each run folder once.
+    if (!r.value("hash", "").empty() && !seen_hashes.insert(r.value("hash", "")).second) continue;
+    ++unique_runs;
+    ++status[r.value("status", "")];
+    wall += r.value("wall_s", 0.0);
+    if (!r.value("git_commit", "").empty()) commits.insert(r.value("git_commit", ""));
+    const std::string s = r.value("status", "");
+    if (s != "complete" && s != "missing")
+      failures.push_back(r.value("group", "") + " on " + r.value("env", "") + " seed " +
+                         std::to_string(r.value("seed", 0)) + ": " + s + " — " + r.value("message", ""));
+  }
+  md << unique_runs << " runs in the grid of this budget:";
+  for (const auto& [k, v] : status) md << " " << v << " " << k << ";";
+  md << " compute time of the runs " << format_duration(wall) << " (sum of the runs' wall clock)";
+  if (in.execution.is_object())
+    md << "; the last `rlrepro replicate` took " << format_duration(in.execution.value("wall_s", 0.0)) << " with --jobs "
+       << in.execution.value("jobs", 1) << " on " << in.execution.value("host", std::string("?"));
+  md << ".";
+  if (!commits.empty()) {
+    std::vector<std::string> cs(commits.begin(), commits.end());
+    md << " Runs were made by commit(s) " << join(cs) << ".";
+    // Run folders are keyed by spec, not by commit: say when the code that ran them is not the
+    // code that analysed them.
+    const std::string analysed = c.value("commit", "");
+    if (cs.size() > 1 || (cs.size() == 1 && cs[0] != analysed))
+      md << " **Some runs come from a commit other than the analysing one (" << analysed
+         << "); delete `runs/" << ref.id << "/` to rerun them with this code.**";
+  }
+  md << "\n";
+  const json missing_algos = in.runs.is_object() ? in.runs.value("missing_algos", json::array()) : json::array();
+  if (!missing_algos.empty()) {
+    std::vector<std::string> m;
+    for (const auto& a : missing_algos) m.push_back(a.get<std::string>());
+    md << "\nAlgorithms not implemented yet (their runs were skipped): " << join(m) << ".\n";
+  }
+  if (!failures.empty()) {
+    md << "\nRuns that did not complete (left out of the samples):\n\n";
+    for (const auto& f : failures) md << "- " << cell(f) << "\n";
+  }
+
+  // Settings.
+  md << "\n## Algorithm settings\n\n| group | algorithm | setting | source |\n|---|---|---|---|\n";
+  for (const auto& g : ref.groups) {
+    if (g.settings.empty()) md << "| " << g.name << " | " << g.algo << " | (registry defaults) | |\n";
+    for (const auto& s : g.settings)
+      md << "| " << g.name << " | " << g.algo << " | `" << s.key << "=" << s.value << "` | " << cell(s.source) << " |\n";
+  }
+  if (b)
+    for (const auto& ov : b->overrides)
+      for (const auto& s : ov.settings)
+        md << "| " << join(ov.groups) << " | (budget " << budget << ") | `" << s.key << "=" << s.value << "` | "
+           << cell(s.source) << " |\n";
+  if (b) {
+    md << "\nGrid of budget " << budget << ":\n\n| groups | envs | seeds | steps | eval every | eval episodes |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const auto& blk : b->grid)
+      md << "| " << join(blk.groups) << " | " << join(blk.envs) << " | " << blk.seeds.size() << " | " << blk.steps
+         << " | " << blk.eval_every << " | " << blk.eval_episodes << " |\n";
+  }
+
+  // Deviations.
+  md << "\n## Deviations from the paper\n\n";
+  if (ref.deviations.empty()) md << "None recorded.\n";
+  for (const auto& d : ref.deviations) md << "- " << d << "\n";
+
+  // The paper's own numbers.
+  if (!ref.paper_numbers.empty()) {
+    md << "\n## The paper's own numbers\n\n| where | what | algo | env | value |\n|---|---|---|---|---|\n";
+    for (const auto& p : ref.paper_numbers) {
+      md << "| " << cell(p.where) << " | " << cell(p.what) << " | " << p.algo << " | " << p.env << " | " << num(p.value);
+      if (p.std) md << " ± " << num(*p.std);
+      if (p.n) md << " (" << num(*p.n) << ")";
+      md << " |\n";
+    }
+  }
+
+  // Context from the field, beside our final returns of the matching group.
+  if (!ref.context.empty()) {
+    md << "\n## Context: published numbers of the field\n\n"
+          "Protocols differ (steps, env versions, training vs evaluation return); ours is the final return "
+          "(mean of the last " << c.value("final_k", 5) << " evaluations) at budget " << budget << ".\n\n"
+          "| algo | env | source | protocol | theirs | ours |\n|---|---|---|---|---|---|\n";
+    for (const auto& x : ref.context) {
+      std::string ours = "not run at this budget";
+      for (const auto& cl : c["claims"])
+        for (const auto& row : cl["rows"])
+          for (const char* side : {"better", "worse", "sample"})
+            if (row.contains(side) && row[side].value("env", "") == x.env &&
+                (row[side].value("group", "") == x.algo || row[side].value("algo", "") == x.algo) &&
+                cl.value("metric", "") == "final_return")
+              ours = format_measurement(row[side]);
+      md << "| " << x.algo << " | " << x.env << " | " << cell(x.source) << " | " << cell(x.protocol) << " | "
+         << num(x.value) << (x.std ? " ± " + num(*x.std) : "") << " | " << cell(ours) << " |\n";
+    }
+  }
+
+  // Reproduce.
+  md << "\n## Reproduce\n\n```sh\n";
+  for (const auto& bud : ref.budgets) md << "make replicate PAPER=" << ref.id << " BUDGET=" << bud.name << "\n";
+  md << "```\n\n";
+  for (const auto& [name, cost] : in.budget_costs) md << "- `" << name << "`: " << cost << "\n";
+  md << "\n`build/bin/rlrepro replicate --paper " << ref.id
+     << " --budget <b> --dry-run` prints the grid and its cost before anything runs; finished runs are reused "
+        "(`runs/"
+     << ref.id << "/<hash>/final.json`).\n";
+  return md.str();
+}
+
+std::string render_index(const std::vector<IndexEntry>& entries) {
+  std::ostringstream md;
+  md << "# Reports\n\nGenerated by `rlrepro report` from the results found in `results/`; one row per paper and "
+        "budget. Each report says which budget and commit produced it.\n\n"
+        "| paper | budget | reproduced | not reproduced | inconclusive | not evaluated | commit | report |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& e : entries) {
+    const json& c = e.claims;
+    const json s = c.value("summary", json::object());
+    md << "| " << c.value("paper", "") << " | " << c.value("budget", "") << " | " << s.value("reproduced", 0) << " | "
+       << s.value("not reproduced", 0) << " | " << s.value("inconclusive", 0) << " | " << s.value("not evaluated", 0)
+       << " | `" << c.value("commit", "") << "` | [" << e.report_link << "](" << e.report_link << ") |\n";
+  }
+  return md.str();
+}
+
+}  // namespace rlrepro::replicate

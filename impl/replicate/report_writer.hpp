@@ -1,0 +1,42 @@
+#pragma once
+// The Markdown report of one paper at one budget, made only from what analyze measured
+// (claims.json, runs.json) and from the reference file (settings, deviations, context numbers).
+// Pure text in, text out, so it is tested on synthetic results.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "replicate/reference.hpp"
+
+namespace rlrepro::replicate {
+
+struct ReportFigure {
+  std::string path;  // relative to the report file
+  std::string caption;
+};
+
+struct ReportInputs {
+  nlohmann::json claims;     // claims.json
+  nlohmann::json runs;       // runs.json
+  nlohmann::json execution;  // execution.json of the last replicate (may be null)
+  std::vector<ReportFigure> figures;
+  std::string figures_note;  // why figures are missing, when they are
+  // Per budget of the file: a one-line cost estimate for the reproduce section.
+  std::vector<std::pair<std::string, std::string>> budget_costs;
+};
+
+std::string render_report(const Reference& ref, const ReportInputs& in);
+
+// reports/README.md: one row per (paper, budget) results file given (claims.json documents), with a
+// link to its report.
+struct IndexEntry {
+  nlohmann::json claims;
+  std::string report_link;  // relative to reports/
+};
+std::string render_index(const std::vector<IndexEntry>& entries);
+
+// "950.3 ± 31.2 (5)"; "950.3 (1)"; "no usable runs".
+std::string format_measurement(const nlohmann::json& sample);
+
+}  // namespace rlrepro::replicate

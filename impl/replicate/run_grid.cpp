@@ -1,0 +1,92 @@
+#include "replicate/run_grid.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "core/error.hpp"
+#include "replicate/spec_hash.hpp"
+#include "train/algo_registry.hpp"
+
+namespace rlrepro::replicate {
+
+RegistryView live_registry() {
+  RegistryView v;
+  v.has_algo = [](const std::string& algo) {
+    const auto& all = algo_registry();
+    return std::any_of(all.begin(), all.end(), [&](const AlgoEntry& e) { return e.name == algo; });
+  };
+  v.resolve = [](const TrainSpec& spec) { return resolved_algo_params(spec); };
+  return v;
+}
+
+std::vector<const PlannedRun*> GridPlan::unique_runs() const {
+  std::vector<const PlannedRun*> out;
+  std::set<std::string> seen;
+  for (const auto& r : runs)
+    if (seen.insert(r.hash).second) out.push_back(&r);
+  return out;
+}
+
+GridPlan expand_grid(const Reference& ref, const std::string& budget_name, const std::filesystem::path& runs_root,
+                     const RegistryView& registry) {
+  const Budget& budget = ref.budget(budget_name);
+  GridPlan plan;
+  plan.paper = ref.id;
+  plan.budget = budget_name;
+  for (const auto& block : budget.grid) {
+    for (const auto& group_name : block.groups) {
+      const Group& group = ref.group(group_name);
+      if (!registry.has_algo(group.algo)) {
+        if (std::find(plan.missing_algos.begin(), plan.missing_algos.end(), group.algo) == plan.missing_algos.end())
+          plan.missing_algos.push_back(group.algo);
+        if (std::find(plan.skipped_groups.begin(), plan.skipped_groups.end(), group.name) == plan.skipped_groups.end())
+          plan.skipped_groups.push_back(group.name);
+        continue;
+      }
+      std::vector<std::string> overrides;
+      for (const auto& s : group.settings) overrides.push_back(s.key + "=" + s.value);
+      for (const auto& ov : budget.overrides)
+        if (std::find(ov.groups.begin(), ov.groups.end(), group.name) != ov.groups.end())
+          for (const auto& s : ov.settings) overrides.push_back(s.key + "=" + s.value);
+      for (const auto& env : block.envs) {
+        for (const uint64_t seed : block.seeds) {
+          PlannedRun run;
+          run.group = group.name;
+          run.algo = group.algo;
+          run.env = env;
+          run.seed = seed;
+          run.spec.algo = group.algo;
+          run.spec.env = env;
+          run.spec.seed = seed;
+          run.spec.steps = block.steps;
+          run.spec.eval_every = block.eval_every;
+          run.spec.eval_episodes = block.eval_episodes;
+          run.spec.checkpoint_every = block.checkpoint_every;
+          run.spec.env_options = block.env_options;
+          run.spec.overrides = overrides;
+          nlohmann::json params;
+          try {
+            params = registry.resolve(run.spec);
+          } catch (const Error& e) {
+            fail(ref.file, ":", group.line, ": group '", group.name, "' (budget ", budget_name, "): ", e.what());
+          }
+          run.hash = spec_hash(run.spec, params);
+          run.dir = runs_root / ref.id / run.hash;
+          const auto same = std::find_if(plan.runs.begin(), plan.runs.end(), [&](const PlannedRun& r) {
+            return r.group == run.group && r.env == run.env && r.seed == run.seed;
+          });
+          if (same != plan.runs.end()) {
+            if (same->hash != run.hash)
+              fail(ref.file, ":", block.line, ": budget ", budget_name, ": group '", group.name, "' on ", env,
+                   " seed ", seed, " appears in two grid blocks with different settings");
+            continue;
+          }
+          plan.runs.push_back(std::move(run));
+        }
+      }
+    }
+  }
+  return plan;
+}
+
+}  // namespace rlrepro::replicate

@@ -1,0 +1,42 @@
+#pragma once
+// A budget's grid expanded into run specs: every (group, env, seed) of every grid block, with the
+// group's settings and the budget's overrides as --set values, hashed. Groups whose algorithm is not
+// registered are left out and listed, so their claims can say why they were not evaluated.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "replicate/reference.hpp"
+#include "train/trainer.hpp"
+
+namespace rlrepro::replicate {
+
+struct PlannedRun {
+  std::string group, algo, env;
+  uint64_t seed = 0;
+  TrainSpec spec;
+  std::string hash;
+  std::filesystem::path dir;  // runs/<paper>/<hash>
+};
+
+struct GridPlan {
+  std::string paper, budget;
+  std::vector<PlannedRun> runs;              // one per (group, env, seed); two groups may share a hash
+  std::vector<std::string> missing_algos;    // algorithms some group needs that are not registered
+  std::vector<std::string> skipped_groups;   // the groups left out for that reason
+
+  std::vector<const PlannedRun*> unique_runs() const;  // one per hash, in grid order
+};
+
+struct RegistryView {
+  std::function<bool(const std::string& algo)> has_algo;
+  // The algorithm's parameters after the spec's overrides (throws naming a bad key or value).
+  std::function<nlohmann::json(const TrainSpec&)> resolve;
+};
+RegistryView live_registry();  // rlrepro's own algorithm registry
+
+GridPlan expand_grid(const Reference& ref, const std::string& budget, const std::filesystem::path& runs_root,
+                     const RegistryView& registry = live_registry());
+
+}  // namespace rlrepro::replicate

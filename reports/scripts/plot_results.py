@@ -1,0 +1,285 @@
+#!/usr/bin/python3
+"""Figures of one paper at one budget, from the results folder that `rlrepro analyze` wrote.
+
+Usage: /usr/bin/python3 plot_results.py --results results/<paper>/<budget> --out reports/figures/<paper>
+
+Reads claims.json (claims, rows, per-seed samples) and curves.json (per-run evaluation curves) and
+writes PNGs plus figures.json ([{file, caption}]) into --out:
+  curves_<n>.png       learning curves of the groups a claim compares: mean over seeds (bold line)
+                       and +- one standard deviation across seeds (shaded), one panel per env, in the
+                       SPAC paper's style (its Figs. 1, 2 and 4 show mean and variance bands)
+  bars_<n>.png         final returns per group and env: mean with the 95% t-interval, seeds as dots
+  diag_<n>.png         the diagnostic column a claim is decided on (Q estimates, losses), same style
+  sweep_<n>.png        final return against the swept setting, for sensitivity claims
+  reward_map_<env>.png the multi-goal worlds' reward over positions (from reward_map_<env>.csv in --results)
+Only measured numbers are drawn; a group without runs is left out of its panel.
+"""
+import argparse
+import json
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# The SPAC paper's colours (SPAC red, SAC green, DDPG blue, PPO yellow); others get fixed ones.
+FAMILY_COLOURS = [
+    ("spac", "#d62728"), ("sac", "#2ca02c"), ("ddpg", "#1f77b4"), ("ppo", "#e6b800"), ("td3", "#9467bd"),
+    ("eac", "#8c564b"), ("d3qn", "#d62728"), ("dueling", "#ff7f0e"), ("ddqn", "#1f77b4"), ("dqn", "#2ca02c"),
+    ("random", "#7f7f7f"),
+]
+LINESTYLES = ["-", "--", ":", "-."]
+RETURN_METRICS = {"final_return", "auc", "max_return", "steps_to_threshold"}
+
+
+def colour_of(group):
+    for prefix, colour in FAMILY_COLOURS:
+        if group.startswith(prefix):
+            return colour
+    return None
+
+
+def family_of(group):
+    for prefix, _ in FAMILY_COLOURS:
+        if group.startswith(prefix):
+            return prefix
+    return group
+
+
+def claim_groups(claim):
+    return list(claim.get("groups", []))
+
+
+def curves_by(curves, group, env):
+    return [c for c in curves if c["group"] == group and c["env"] == env]
+
+
+def stack(runs, column):
+    """Runs evaluated at the same steps: (steps, matrix seeds x steps); runs that stopped early are cut."""
+    series = []
+    for r in runs:
+        cols = r["columns"]
+        if column not in cols:
+            continue
+        steps = [s for s in cols["env_step"]]
+        values = [math.nan if v is None else v for v in cols[column]]
+        series.append((steps, values))
+    if not series:
+        return None, None
+    n = min(len(s[0]) for s in series)
+    steps = np.array(series[0][0][:n], dtype=float)
+    matrix = np.array([s[1][:n] for s in series], dtype=float)
+    return steps, matrix
+
+
+def panel_curves(ax, curves, groups, env, column, labels):
+    styles = {}
+    drawn = 0
+    for g in groups:
+        steps, m = stack(curves_by(curves, g, env), column)
+        if steps is None:
+            continue
+        fam = family_of(g)
+        styles[fam] = styles.get(fam, -1) + 1
+        ls = LINESTYLES[styles[fam] % len(LINESTYLES)]
+        mean = np.nanmean(m, axis=0)
+        std = np.nanstd(m, axis=0)
+        colour = colour_of(g)
+        line, = ax.plot(steps, mean, lw=2, ls=ls, color=colour, label=f"{labels.get(g, g)} (n={m.shape[0]})")
+        ax.fill_between(steps, mean - std, mean + std, color=line.get_color(), alpha=0.2, lw=0)
+        drawn += 1
+    ax.set_title(env)
+    ax.set_xlabel("environment steps")
+    ax.grid(alpha=0.3)
+    if drawn:
+        ax.legend(fontsize=7)
+    return drawn
+
+
+def figure_of_panels(envs):
+    cols = min(3, len(envs))
+    rows = int(math.ceil(len(envs) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.4 * rows), squeeze=False)
+    for k in range(len(envs), rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    return fig, [axes[k // cols][k % cols] for k in range(len(envs))]
+
+
+def t_interval(values):
+    n = len(values)
+    if n < 2:
+        return None
+    from scipy import stats as st  # Debian's python3-scipy
+
+    m = float(np.mean(values))
+    s = float(np.std(values, ddof=1))
+    h = st.t.ppf(0.975, n - 1) * s / math.sqrt(n)
+    return m - h, m + h
+
+
+def samples_of_claim(claim):
+    """{(group, env): sample json} from a claim's rows."""
+    out = {}
+    for row in claim.get("rows", []):
+        for key in ("better", "worse", "sample"):
+            if key in row:
+                s = row[key]
+                out[(s["group"], s["env"])] = s
+        for key in ("stable", "sensitive"):
+            for s in row.get(key, []):
+                out[(s["group"], s["env"])] = s
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    with open(os.path.join(a.results, "claims.json")) as f:
+        claims = json.load(f)
+    curves = []
+    cpath = os.path.join(a.results, "curves.json")
+    if os.path.exists(cpath):
+        with open(cpath) as f:
+            curves = json.load(f)
+    labels = {c["group"]: c.get("label", c["group"]) for c in curves}
+    os.makedirs(a.out, exist_ok=True)
+    budget = claims.get("budget", "?")
+    figures = []
+    seen = set()
+
+    def save(fig, name, caption):
+        fig.tight_layout()
+        fig.savefig(os.path.join(a.out, name), dpi=110)
+        plt.close(fig)
+        figures.append({"file": name, "caption": caption})
+
+    n = 0
+    for claim in claims["claims"]:
+        metric = claim.get("metric", "")
+        envs = claim.get("envs", [])
+        groups = claim_groups(claim)
+        if not envs or not groups or not claim.get("rows"):
+            continue
+        if not any(curves_by(curves, g, e) for g in groups for e in envs):
+            continue
+        ids = [c["id"] for c in claims["claims"]
+               if c.get("envs") == envs and claim_groups(c) == groups and c.get("metric") in RETURN_METRICS]
+        if metric in RETURN_METRICS:
+            key = ("curves", tuple(groups), tuple(envs))
+            if key not in seen:
+                seen.add(key)
+                n += 1
+                fig, axes = figure_of_panels(envs)
+                for ax, env in zip(axes, envs):
+                    panel_curves(ax, curves, groups, env, "eval_return_mean", labels)
+                    ax.set_ylabel("evaluation return")
+                save(fig, f"curves_{n}.png",
+                     f"Learning curves for {', '.join(ids)} (budget {budget}): mean evaluation return over seeds, "
+                     f"shaded +- one standard deviation across seeds.")
+            key = ("bars", tuple(groups), tuple(envs))
+            if metric == "final_return" and key not in seen:
+                seen.add(key)
+                n += 1
+                samples = samples_of_claim(claim)
+                fig, axes = figure_of_panels(envs)
+                for ax, env in zip(axes, envs):
+                    xs = []
+                    for i, g in enumerate(groups):
+                        s = samples.get((g, env))
+                        if not s or not s.get("samples"):
+                            continue
+                        vals = s["samples"]
+                        m = float(np.mean(vals))
+                        ci = t_interval(vals)
+                        yerr = None if ci is None else [[m - ci[0]], [ci[1] - m]]
+                        ax.bar(i, m, color=colour_of(g) or "#999999", alpha=0.7, yerr=yerr, capsize=4)
+                        ax.scatter([i] * len(vals), vals, color="black", s=10, zorder=3)
+                        xs.append((i, labels.get(g, g)))
+                    ax.set_xticks([i for i, _ in xs])
+                    ax.set_xticklabels([l for _, l in xs], rotation=30, ha="right", fontsize=7)
+                    ax.set_title(env)
+                    ax.set_ylabel("final return")
+                    ax.grid(alpha=0.3, axis="y")
+                save(fig, f"bars_{n}.png",
+                     f"Final return (mean of the last {claims.get('final_k', 5)} evaluations) for {claim['id']} "
+                     f"(budget {budget}): bars are means with 95% t-intervals, dots are seeds.")
+        column = None
+        if metric in ("mean_q", "loss_variance"):
+            column = {"mean_q": "q_mean", "loss_variance": "critic_loss"}[metric]
+            column = claim.get("column", column)
+        elif metric.startswith("diagnostic:"):
+            column = metric.split(":", 1)[1]
+        if column:
+            key = ("diag", column, tuple(groups), tuple(envs))
+            if key not in seen:
+                seen.add(key)
+                n += 1
+                fig, axes = figure_of_panels(envs)
+                for ax, env in zip(axes, envs):
+                    panel_curves(ax, curves, groups, env, column, labels)
+                    ax.set_ylabel(column)
+                save(fig, f"diag_{n}.png",
+                     f"{column} during training for {claim['id']} (budget {budget}): mean over seeds, "
+                     f"shaded +- one standard deviation.")
+        if claim.get("kind") == "sensitivity":
+            n += 1
+            samples = samples_of_claim(claim)
+            fig, axes = figure_of_panels(envs)
+            row = claim["rows"][0] if claim["rows"] else {}
+            for ax, env in zip(axes, envs):
+                for side in ("stable", "sensitive"):
+                    gs = [s["group"] for s in row.get(side, [])]
+                    means, lo, hi, xs = [], [], [], []
+                    for i, g in enumerate(gs):
+                        s = samples.get((g, env))
+                        if not s or not s.get("samples"):
+                            continue
+                        vals = s["samples"]
+                        m = float(np.mean(vals))
+                        ci = t_interval(vals) or (m, m)
+                        xs.append(i)
+                        means.append(m)
+                        lo.append(m - ci[0])
+                        hi.append(ci[1] - m)
+                    if xs:
+                        ax.errorbar(xs, means, yerr=[lo, hi], marker="o", capsize=4, color=colour_of(gs[0]),
+                                    label=f"{family_of(gs[0])} ({side})")
+                        ax.set_xticks(xs)
+                        ax.set_xticklabels([gs[i] for i in xs], rotation=30, ha="right", fontsize=7)
+                ax.set_title(env)
+                ax.set_ylabel("final return")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=7)
+            save(fig, f"sweep_{n}.png",
+                 f"Final return against the swept coefficient for {claim['id']} (budget {budget}): means with 95% "
+                 f"t-intervals.")
+    # Reward maps of the multi-goal worlds (written by `rlrepro env reward-map` into --results).
+    for name in sorted(os.listdir(a.results)):
+        if not (name.startswith("reward_map_") and name.endswith(".csv")):
+            continue
+        env = name[len("reward_map_"):-len(".csv")]
+        data = np.genfromtxt(os.path.join(a.results, name), delimiter=",", names=True)
+        xs, ys = np.unique(data["x"]), np.unique(data["y"])
+        grid = np.full((len(ys), len(xs)), np.nan)
+        xi = {v: i for i, v in enumerate(xs)}
+        yi = {v: i for i, v in enumerate(ys)}
+        for row in data:
+            grid[yi[row["y"]], xi[row["x"]]] = row["state_reward"]
+        fig, ax = plt.subplots(figsize=(4.6, 4.0))
+        im = ax.contourf(xs, ys, grid, levels=30, cmap="viridis")
+        fig.colorbar(im, ax=ax, label="state reward")
+        ax.set_title(f"{env}: reward map")
+        ax.set_aspect("equal")
+        save(fig, f"reward_map_{env}.png",
+             f"Reward of {env} over positions (the state part of the reward, as in SPAC Fig. 1a/1c).")
+    with open(os.path.join(a.out, "figures.json"), "w") as f:
+        json.dump(figures, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,145 @@
+// The report writer on a synthetic results file: the claim table rows carry the measured numbers
+// (formatted from the samples given) and nothing is reported for claims that were not measured.
+#include <gtest/gtest.h>
+
+#include "replicate/reference.hpp"
+#include "replicate/report_writer.hpp"
+
+namespace rp = rlrepro::replicate;
+using json = nlohmann::json;
+
+namespace {
+
+const char* kRef = R"(
+[paper]
+id = "demo"
+title = "The Demo Paper"
+seed_file = "demo.txt"
+deviations = ["Hopper-v4 instead of Hopper-v2."]
+[[group]]
+name = "sac"
+algo = "sac"
+set = { lr = 0.0003 }
+source = { lr = "paper Table 1" }
+[[group]]
+name = "td3"
+algo = "td3"
+[budget.short]
+description = "two hours"
+seeds = 3
+steps = 100
+eval_every = 10
+eval_episodes = 1
+[[budget.short.grid]]
+groups = ["sac", "td3"]
+envs = ["Hopper-v4"]
+[[claim]]
+id = "sac-beats-td3"
+says = "SAC beats TD3 on Hopper."
+where = "Fig. 2"
+kind = "compare"
+metric = "final_return"
+envs = ["Hopper-v4"]
+better = "sac"
+worse = "td3"
+budgets = ["short"]
+[[claim]]
+id = "torcs"
+says = "Wins on Torcs."
+where = "Fig. 3"
+kind = "compare"
+not_evaluated = "no simulator"
+[[context]]
+source = "CRL"
+protocol = "training return, 1M steps"
+algo = "sac"
+env = "Hopper-v4"
+value = 2310.46
+)";
+
+json synthetic_claims() {
+  json better = {{"group", "sac"}, {"algo", "sac"}, {"env", "Hopper-v4"}, {"samples", {2000.0, 2100.0, 2200.0}},
+                 {"seeds", {0, 1, 2}}, {"n", 3}, {"mean", 2100.0}, {"ci95", {1851.6, 2348.4}},
+                 {"excluded", json::array()}};
+  json worse = {{"group", "td3"}, {"algo", "td3"}, {"env", "Hopper-v4"}, {"samples", {1000.0, 1010.0}},
+                {"seeds", {0, 1}}, {"n", 2}, {"mean", 1005.0}, {"ci95", {941.5, 1068.5}},
+                {"excluded", json::array({{{"seed", 2}, {"status", "diverged"}, {"message", "step 50: NaN"}}})}};
+  json row = {{"env", "Hopper-v4"}, {"label", "sac > td3"}, {"better", better}, {"worse", worse},
+              {"test", "welch_one_sided"}, {"p", 0.0012}, {"p_adjusted", 0.0024}, {"verdict", "reproduced"},
+              {"reason", "claimed direction significant"}};
+  json c1 = {{"id", "sac-beats-td3"}, {"says", "SAC beats TD3 on Hopper."}, {"where", "Fig. 2"}, {"kind", "compare"},
+             {"metric", "final_return"}, {"verdict", "reproduced"}, {"reason", "1 of 1 rows reproduced"},
+             {"decidable", true}, {"rows", json::array({row})}};
+  json c2 = {{"id", "torcs"}, {"says", "Wins on Torcs."}, {"where", "Fig. 3"}, {"kind", "compare"},
+             {"verdict", "not evaluated: no simulator"}, {"reason", "no simulator"}, {"decidable", false},
+             {"rows", json::array()}};
+  return {{"paper", "demo"}, {"budget", "short"}, {"commit", "abc123"}, {"dirty", false}, {"alpha", 0.05},
+          {"holm_family_size", 1}, {"final_k", 5}, {"summary", {{"reproduced", 1}, {"not evaluated", 1}}},
+          {"claims", json::array({c1, c2})}};
+}
+
+}  // namespace
+
+TEST(ReportWriter, ClaimTableHoldsTheMeasuredRows) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();
+  in.runs = {{"runs", json::array({{{"group", "td3"}, {"env", "Hopper-v4"}, {"seed", 2}, {"status", "diverged"},
+                                    {"message", "step 50: NaN"}, {"wall_s", 36.0}}})},
+             {"missing_algos", json::array()}};
+  const std::string md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("# The Demo Paper"), std::string::npos);
+  EXPECT_NE(md.find("budget **short**"), std::string::npos);
+  EXPECT_NE(md.find("`abc123`"), std::string::npos);
+  // Half-widths from the intervals given: (2348.4 - 1851.6) / 2 = 248.4, (1068.5 - 941.5) / 2 = 63.5.
+  EXPECT_NE(md.find("sac 2100.0 ± 248.4 (3); td3 1005.0 ± 63.5 (2), 1 run(s) left out"), std::string::npos) << md;
+  EXPECT_NE(md.find("Welch one-sided, p = 0.0024 (raw 0.0012)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| sac-beats-td3, Hopper-v4 |"), std::string::npos);
+  EXPECT_NE(md.find("| torcs | \"Wins on Torcs.\" (Fig. 3) | — | — | not evaluated: no simulator |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Hopper-v4 instead of Hopper-v2."), std::string::npos);
+  EXPECT_NE(md.find("`lr=3e-04` | paper Table 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("diverged — step 50: NaN"), std::string::npos) << md;
+  // Context: the field's number beside our measured one.
+  EXPECT_NE(md.find("| sac | Hopper-v4 | CRL | training return, 1M steps | 2310.5 | sac 2100.0 ± 248.4 (3) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("make replicate PAPER=demo BUDGET=short"), std::string::npos);
+}
+
+TEST(ReportWriter, NothingMeasuredMeansNoNumbers) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();
+  in.claims["claims"].erase(0);  // only the untested claim is left
+  const std::string md = rp::render_report(ref, in);
+  // The removed claim's numbers must not appear anywhere.
+  for (const char* number : {"2100", "248.4", "1005", "0.0024"}) EXPECT_EQ(md.find(number), std::string::npos) << number;
+  EXPECT_NE(md.find("| sac | Hopper-v4 | CRL | training return, 1M steps | 2310.5 | not run at this budget |"),
+            std::string::npos)
+      << md;
+}
+
+TEST(ReportWriter, FormatsMeasurements) {
+  EXPECT_EQ(rp::format_measurement({{"group", "g"}, {"n", 0}}), "g no usable runs");
+  EXPECT_EQ(rp::format_measurement({{"group", "g"}, {"n", 1}, {"mean", 12.5}}), "g 12.5 (1)");
+}
+
+TEST(ReportWriter, IndexListsEveryPaperAndBudget) {
+  rp::IndexEntry e{synthetic_claims(), "demo.md"};
+  const std::string md = rp::render_index({e});
+  EXPECT_NE(md.find("| demo | short | 1 | 0 | 0 | 1 | `abc123` | [demo.md](demo.md) |"), std::string::npos) << md;
+}
+
+TEST(ReportWriter, FlagsRunsFromAnotherCommit) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();  // analysed at abc123
+  in.runs = {{"runs", json::array({{{"group", "sac"}, {"env", "Hopper-v4"}, {"seed", 0}, {"status", "complete"},
+                                    {"hash", "h0"}, {"git_commit", "old999"}, {"wall_s", 1.0}}})}};
+  const std::string md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("commit(s) old999"), std::string::npos) << md;
+  EXPECT_NE(md.find("Some runs come from a commit other than the analysing one (abc123)"), std::string::npos) << md;
+  in.runs["runs"][0]["git_commit"] = "abc123";
+  EXPECT_EQ(rp::render_report(ref, in).find("Some runs come from"), std::string::npos);
+}
