@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "algos/agent.hpp"
 #include "command_registry.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -18,6 +19,7 @@
 #include "core/rng.hpp"
 #include "envs/multigoal/multigoal.hpp"
 #include "envs/registry.hpp"
+#include "train/trainer.hpp"
 
 namespace {
 
@@ -236,13 +238,21 @@ void cmd_bench(const EnvArgs& args, int steps, int rounds) {
 }
 
 void cmd_render(const EnvArgs& args, int steps, int every, uint64_t seed, int width, int height,
-                const std::string& out_dir) {
+                const std::string& out_dir, const std::string& policy_dir) {
   if (steps < 0 || every <= 0 || width <= 0 || height <= 0)
     fail("env render: --steps must be >= 0 and --every, --width, --height positive");
   auto env = args.make();
+  std::unique_ptr<rlrepro::Agent> agent;
+  if (!policy_dir.empty()) {
+    std::string trained_on;
+    agent = rlrepro::load_trained_agent(policy_dir, &trained_on);
+    if (trained_on != env->name())
+      fail("env render: the policy in ", policy_dir, " was trained on ", trained_on, ", not ", env->name());
+  }
+  Vec action;
   std::filesystem::create_directories(out_dir);
   rlrepro::Rng rng = rlrepro::Rng(seed).derive(1);
-  env->reset(seed);
+  Vec obs = env->reset(seed);
   std::vector<rlrepro::Image> frames;
   auto shoot = [&](int t) {
     frames.push_back(env->render(width, height));
@@ -252,9 +262,14 @@ void cmd_render(const EnvArgs& args, int steps, int every, uint64_t seed, int wi
   };
   shoot(0);
   for (int t = 1; t <= steps; ++t) {
-    const auto r = env->step(random_action(env->action_space(), rng));
+    if (agent)
+      agent->act(obs, action, false);  // the deterministic policy, as evaluations use it
+    else
+      action = random_action(env->action_space(), rng);
+    const auto r = env->step(action);
+    obs = r.obs;
     if (t % every == 0) shoot(t);
-    if (r.terminated || r.truncated) env->reset();
+    if (r.terminated || r.truncated) obs = env->reset();
   }
   // The contact sheet shows at most 12 frames, evenly spread over the run.
   std::vector<rlrepro::Image> sheet;
@@ -308,20 +323,22 @@ rlrepro::cli::CommandRegistrar reg_env_cmds("env", 0, [](CLI::App& env) {
     cmd->callback([=] { cmd_bench(*args, *steps, *rounds); });
   }
   {
-    auto* cmd = env.add_subcommand("render", "PNG frames of seeded uniform-random actions, plus contact_sheet.png");
+    auto* cmd = env.add_subcommand(
+        "render", "PNG frames of a trained policy (--policy) or of seeded uniform-random actions, plus contact_sheet.png");
     auto args = std::make_shared<EnvArgs>();
     auto steps = std::make_shared<int>(100), every = std::make_shared<int>(10);
     auto width = std::make_shared<int>(256), height = std::make_shared<int>(256);
     auto seed = std::make_shared<uint64_t>(0);
-    auto out = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>(), policy = std::make_shared<std::string>();
     args->add_to(cmd, true);
+    cmd->add_option("--policy", *policy, "Run folder of a run trained with 'rlrepro train --save-agent'");
     cmd->add_option("--steps", *steps, "Steps to run (default 100)");
     cmd->add_option("--every", *every, "Save a frame every K steps (default 10)");
     cmd->add_option("--seed", *seed, "Seed of the reset and of the random actions (default 0)");
     cmd->add_option("--width", *width, "Frame width in pixels (default 256)");
     cmd->add_option("--height", *height, "Frame height in pixels (default 256)");
     cmd->add_option("--out", *out, "Output folder")->required();
-    cmd->callback([=] { cmd_render(*args, *steps, *every, *seed, *width, *height, *out); });
+    cmd->callback([=] { cmd_render(*args, *steps, *every, *seed, *width, *height, *out, *policy); });
   }
   {
     auto* cmd = env.add_subcommand("reward-map", "State reward of a multi-goal world on a grid (SPAC Fig. 1), as CSV");

@@ -12,6 +12,7 @@ struct TrainArgs {
   std::string out;
   bool resume = false;
   bool quiet = false;
+  bool save_agent = false;
   std::vector<std::string> env_opts;
   int64_t stop_after_checkpoint_at = -1;
 };
@@ -50,6 +51,7 @@ rlrepro::cli::CommandRegistrar reg("", 20, [](CLI::App& app) {
   cmd->add_option("--env-opt", a->env_opts, "Environment option key=value (repeatable)");
   cmd->add_flag("--resume", a->resume, "Continue from the folder's checkpoint (no-op when complete)");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
+  cmd->add_flag("--save-agent", a->save_agent, "Keep the final agent in agent.bin (for env render --policy)");
   cmd->add_option("--stop-after-checkpoint-at", a->stop_after_checkpoint_at,
                   "Testing aid: stop like a killed run right after the checkpoint at this step")
       ->group("");
@@ -59,6 +61,7 @@ rlrepro::cli::CommandRegistrar reg("", 20, [](CLI::App& app) {
     opt.resume = a->resume;
     opt.progress = a->quiet ? rlrepro::ProgressMode::Quiet : rlrepro::ProgressMode::Auto;
     opt.stop_after_checkpoint_at = a->stop_after_checkpoint_at;
+    opt.save_agent = a->save_agent;
     const auto r = rlrepro::train(a->spec, a->out, opt);
     std::cout << r.to_json().dump() << "\n";
     if (r.status == "diverged" || r.status == "failed") throw CLI::RuntimeError(3);

@@ -139,6 +139,23 @@ struct LoopState {
 
 json resolved_algo_params(const TrainSpec& spec) { return configure(spec)->params().to_json(); }
 
+std::unique_ptr<Agent> load_trained_agent(const fs::path& run_dir, std::string* env_name) {
+  const fs::path config_path = run_dir / "config.json", agent_path = run_dir / "agent.bin";
+  if (!fs::exists(config_path)) fail(run_dir.string(), ": no config.json (not a run folder)");
+  if (!fs::exists(agent_path))
+    fail(run_dir.string(), ": no agent.bin; train the run with --save-agent to keep its final agent");
+  const json config = json::parse(read_file(config_path));
+  const TrainSpec spec = TrainSpec::from_json(config.at("spec"));
+  const AlgoEntry& algo = find_algo(spec.algo);
+  auto agent_config = algo.make_config();
+  agent_config->params().apply_json(config.at("algo_params"), config_path.string());
+  auto env = make_env(spec.env, EnvOptions(spec.env_options));
+  auto agent = algo.make(*agent_config, env->observation_space(), env->action_space(), 0);
+  agent->load(ArchiveReader::open(agent_path));
+  if (env_name) *env_name = spec.env;
+  return agent;
+}
+
 TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions& options) {
   validate(spec);
   const fs::path final_path = dir / "final.json";
@@ -195,7 +212,10 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
 
   std::string header = "env_step,eval_return_mean,eval_return_std,eval_return_min,eval_return_max,eval_length_mean,"
                        "train_return_mean,train_episodes";
-  for (const auto& n : diag.names()) header += "," + n;
+  for (const auto& n : diag.names()) {
+    header += ',';
+    header += n;
+  }
   LoopState st;
   st.curve = header + "\n";
   st.timing = "env_step,wall_s,env_steps_per_s\n";
@@ -244,15 +264,30 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
   auto record_eval = [&] {
     agent->evaluation_diagnostics(diag);
     const EvalStats ev = evaluate(*agent, *eval_env, spec.seed, st.eval_index, spec.eval_episodes);
-    std::string row = std::to_string(st.step) + "," + fmt(ev.mean) + "," + fmt(ev.std) + "," + fmt(ev.min) + "," +
-                      fmt(ev.max) + "," + fmt(ev.length_mean) + "," +
-                      fmt(st.train_return_count ? st.train_return_sum / st.train_return_count : std::nan("")) + "," +
-                      std::to_string(st.train_return_count);
-    for (size_t i = 0; i < diag.names().size(); ++i) row += "," + fmt(diag.mean(static_cast<int>(i)));
-    st.curve += row + "\n";
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on chains of "," + string.
+    std::string row = std::to_string(st.step);
+    auto field = [&row](const std::string& v) {
+      row += ',';
+      row += v;
+    };
+    field(fmt(ev.mean));
+    field(fmt(ev.std));
+    field(fmt(ev.min));
+    field(fmt(ev.max));
+    field(fmt(ev.length_mean));
+    field(fmt(st.train_return_count ? st.train_return_sum / st.train_return_count : std::nan("")));
+    field(std::to_string(st.train_return_count));
+    for (size_t i = 0; i < diag.names().size(); ++i) field(fmt(diag.mean(static_cast<int>(i))));
+    st.curve += row;
+    st.curve += '\n';
     const double w = wall();
     const double rate = w > st.wall_before ? (st.step - session_start_step) / (w - st.wall_before) : 0.0;
-    st.timing += std::to_string(st.step) + "," + fmt(w) + "," + fmt(rate) + "\n";
+    st.timing += std::to_string(st.step);
+    st.timing += ',';
+    st.timing += fmt(w);
+    st.timing += ',';
+    st.timing += fmt(rate);
+    st.timing += '\n';
     write_file_atomic(dir / "curve.csv", st.curve);
     write_file_atomic(dir / "timing.csv", st.timing);
     diag.reset();
@@ -337,6 +372,11 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
   result.final_eval_return = st.last_eval_mean;
   result.wall_s = wall();
   write_final(result);
+  if (result.status == "complete" && options.save_agent) {
+    ArchiveWriter w;
+    agent->save(w);
+    w.write(dir / "agent.bin");
+  }
   if (result.status == "complete" && fs::exists(ckpt_path)) fs::remove(ckpt_path);
   progress.finish(result.status, st.step);
   return result;

@@ -6,15 +6,19 @@
 //   timing.csv   wall-clock figures per evaluation (kept apart because they never repeat)
 //   checkpoint.bin  everything needed to resume, every checkpoint_every steps (atomic)
 //   final.json   written last; a run is complete only when it exists
+//   agent.bin    (with TrainOptions::save_agent) the final agent, for `env render --policy`
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace rlrepro {
+
+class Agent;
 
 struct TrainSpec {
   std::string algo;
@@ -38,6 +42,8 @@ struct TrainOptions {
   bool resume = false;  // continue from checkpoint.bin when present; no-op when final.json exists
   ProgressMode progress = ProgressMode::Auto;
   double progress_interval_s = 30.0;  // plain-line mode
+  // Write the final agent (its full state, replay included) to agent.bin when the run completes.
+  bool save_agent = false;
   // For tests of resumption: stop (as if killed) right after writing the checkpoint at this step.
   int64_t stop_after_checkpoint_at = -1;
 };
@@ -52,6 +58,10 @@ struct TrainResult {
 };
 
 TrainResult train(const TrainSpec& spec, const std::filesystem::path& run_dir, const TrainOptions& options = {});
+
+// The agent a completed run saved (run_dir/agent.bin, see TrainOptions::save_agent), rebuilt from
+// run_dir/config.json for an env with these spaces. Errors name the missing file or the mismatch.
+std::unique_ptr<Agent> load_trained_agent(const std::filesystem::path& run_dir, std::string* env_name = nullptr);
 
 // The algorithm's full parameter set after the spec's file and overrides are applied (for
 // config.json, --dry-run listings and error checking before anything runs).
