@@ -17,6 +17,22 @@ struct AlgoEntry {
   std::function<std::unique_ptr<Agent>(AgentConfig& config, const Space& obs, const Space& act, uint64_t seed)> make;
 };
 
+// The entry of one named preset: Config is the family's AgentConfig, built from (name, defaults) and
+// holding `settings`; make_agent(settings, obs, act, seed) builds the agent.
+template <typename Config, typename Settings, typename MakeAgent>
+AlgoEntry algo_entry(std::string name, std::string description, Settings defaults, MakeAgent make_agent) {
+  AlgoEntry e;
+  e.name = name;
+  e.description = std::move(description);
+  e.make_config = [name, defaults] { return std::make_unique<Config>(name, defaults); };
+  e.make = [name, make_agent](AgentConfig& config, const Space& obs, const Space& act, uint64_t seed) {
+    auto* c = dynamic_cast<Config*>(&config);
+    if (!c) fail(name, ": configuration of another algorithm");
+    return make_agent(c->settings, obs, act, seed);
+  };
+  return e;
+}
+
 // impl/algos/register.cpp: one line per algorithm family.
 void register_algos(std::vector<AlgoEntry>& registry);
 

@@ -169,16 +169,7 @@ void register_dqn_algos(std::vector<AlgoEntry>& registry) {
   using algos::DqnConfig;
   using algos::DqnSettings;
   const auto add = [&](std::string name, std::string description, DqnSettings defaults) {
-    AlgoEntry e;
-    e.name = name;
-    e.description = std::move(description);
-    e.make_config = [name, defaults] { return std::make_unique<DqnConfig>(name, defaults); };
-    e.make = [name](AgentConfig& config, const Space& obs, const Space& act, uint64_t seed) {
-      auto* c = dynamic_cast<DqnConfig*>(&config);
-      if (!c) fail(name, ": configuration of another algorithm");
-      return algos::make_dqn_agent(c->settings, obs, act, seed);
-    };
-    registry.push_back(std::move(e));
+    registry.push_back(algo_entry<DqnConfig>(std::move(name), std::move(description), defaults, algos::make_dqn_agent));
   };
   const auto variant = [](DqnSettings s, bool double_q, bool dueling) {
     s.double_q = double_q;

@@ -193,16 +193,7 @@ void register_ppo_algos(std::vector<AlgoEntry>& registry) {
   using algos::PpoConfig;
   using algos::PpoSettings;
   const auto add = [&](std::string name, std::string description, PpoSettings defaults) {
-    AlgoEntry e;
-    e.name = name;
-    e.description = std::move(description);
-    e.make_config = [name, defaults] { return std::make_unique<PpoConfig>(name, defaults); };
-    e.make = [name](AgentConfig& config, const Space& obs, const Space& act, uint64_t seed) {
-      auto* c = dynamic_cast<PpoConfig*>(&config);
-      if (!c) fail(name, ": configuration of another algorithm");
-      return algos::make_ppo_agent(c->settings, obs, act, seed);
-    };
-    registry.push_back(std::move(e));
+    registry.push_back(algo_entry<PpoConfig>(std::move(name), std::move(description), defaults, algos::make_ppo_agent));
   };
   add("ppo",
       "PPO, community MuJoCo defaults (Stable-Baselines3 / OpenAI Baselines: 64-64 tanh, obs+reward normalisation; "

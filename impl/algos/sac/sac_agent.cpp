@@ -153,16 +153,7 @@ void register_sac_algos(std::vector<AlgoEntry>& registry) {
   using algos::SacConfig;
   using algos::SacSettings;
   const auto add = [&](std::string name, std::string description, SacSettings defaults) {
-    AlgoEntry e;
-    e.name = name;
-    e.description = std::move(description);
-    e.make_config = [name, defaults] { return std::make_unique<SacConfig>(name, defaults); };
-    e.make = [name](AgentConfig& config, const Space& obs, const Space& act, uint64_t seed) {
-      auto* c = dynamic_cast<SacConfig*>(&config);
-      if (!c) fail(name, ": configuration of another algorithm");
-      return algos::make_sac_agent(c->settings, obs, act, seed);
-    };
-    registry.push_back(std::move(e));
+    registry.push_back(algo_entry<SacConfig>(std::move(name), std::move(description), defaults, algos::make_sac_agent));
   };
   add("sac", "SAC v2: twin Q, target Q, automatic temperature (defaults: D3QN/PPO/SAC course project, Haarnoja 2018b)",
       SacSettings{});

@@ -116,16 +116,7 @@ void register_spac_algos(std::vector<AlgoEntry>& registry) {
   using algos::SpacConfig;
   using algos::SpacSettings;
   const auto add = [&](std::string name, std::string description, SpacSettings defaults) {
-    AlgoEntry e;
-    e.name = name;
-    e.description = std::move(description);
-    e.make_config = [name, defaults] { return std::make_unique<SpacConfig>(name, defaults); };
-    e.make = [name](AgentConfig& config, const Space& obs, const Space& act, uint64_t seed) {
-      auto* c = dynamic_cast<SpacConfig*>(&config);
-      if (!c) fail(name, ": configuration of another algorithm");
-      return algos::make_spac_agent(c->settings, obs, act, seed);
-    };
-    registry.push_back(std::move(e));
+    registry.push_back(algo_entry<SpacConfig>(std::move(name), std::move(description), defaults, algos::make_spac_agent));
   };
   add("spac", "SPAC: sparse Tsallis actor-critic, V + target V + Q, diagonal Gaussian policy (SAC defaults, alpha 0.2)",
       SpacSettings{});
