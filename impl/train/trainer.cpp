@@ -302,7 +302,8 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
     ArchiveWriter w;
     w.put_string("trainer.spec", spec_json.dump());
     agent->save(w);
-    w.put_bytes("trainer.env_state", env->save_state().data(), env->save_state().size());
+    const std::string env_state = env->save_state();
+    w.put_bytes("trainer.env_state", env_state.data(), env_state.size());
     put_rng_state(w, "trainer.explore_rng", explore_rng.state());
     diag.save(w, "trainer.diag");
     w.put_i64("trainer.step", st.step);
