@@ -11,6 +11,7 @@
 namespace rlrepro::algos {
 namespace {
 
+using testing::expect_gradients_close;
 using testing::linear_layer;
 using testing::numeric_gradient;
 using testing::random_batch;
@@ -187,8 +188,7 @@ TEST_P(DqnFullLossGradient, MatchesFiniteDifferences) {
   const Eigen::VectorXd numeric = numeric_gradient(theta, [&] { return core.loss_and_gradient(b.view()); });
   ASSERT_EQ(analytic.size(), numeric.size());
   ASSERT_GT(analytic.norm(), 1e-3) << "a vanishing gradient would make the comparison empty";
-  for (Eigen::Index i = 0; i < analytic.size(); ++i)
-    EXPECT_NEAR(analytic(i), numeric(i), 1e-6 * std::max(1.0, numeric.cwiseAbs().maxCoeff())) << "parameter " << i;
+  expect_gradients_close(analytic, numeric, "online network parameters");
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVariants, DqnFullLossGradient,

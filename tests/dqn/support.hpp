@@ -1,31 +1,19 @@
 #pragma once
-// Shared by the DQN tests: central finite differences (the independent computation the analytic
-// gradients are checked against), tiny double batches, and direct access to Linear layers so that
-// tests can set weights by hand.
-#include <functional>
+// Shared by the DQN tests: the suite's central differences (tests/support/gradcheck.hpp), tiny
+// double batches, and direct access to Linear layers so that tests can set weights by hand.
+#include <cstdint>
+#include <variant>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "algos/dqn/dqn_core.hpp"
 #include "core/rng.hpp"
+#include "tests/support/gradcheck.hpp"
 
 namespace rlrepro::algos::testing {
 
-// d f / d x_i by (f(x + h e_i) - f(x - h e_i)) / 2h for every coordinate (restored afterwards).
-inline Eigen::VectorXd numeric_gradient(Eigen::VectorXd& x, const std::function<double()>& f, double h = 1e-6) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double saved = x(i);
-    x(i) = saved + h;
-    const double up = f();
-    x(i) = saved - h;
-    const double down = f();
-    x(i) = saved;
-    g(i) = (up - down) / (2 * h);
-  }
-  return g;
-}
+using rlrepro::testing::expect_gradients_close;
+using rlrepro::testing::numeric_gradient;
 
 inline nn::Linear<double>& linear_layer(QNetwork<double>& q, size_t index) {
   return std::get<nn::Linear<double>>(q.net().layer(index));

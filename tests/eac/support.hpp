@@ -1,40 +1,18 @@
 #pragma once
-// Shared by the EAC tests: central finite differences (the independent computation every analytic
-// gradient is checked against) and tiny double-precision batches.
-#include <functional>
+// Shared by the EAC tests: the suite's central differences (tests/support/gradcheck.hpp) and tiny
+// double-precision batches (with the noise draws eps, eta that EAC's losses take).
+#include <cstdint>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "algos/eac/eac_core.hpp"
 #include "core/rng.hpp"
+#include "tests/support/gradcheck.hpp"
 
 namespace rlrepro::algos::eac_testing {
 
-// d f / d x_i by (f(x + h e_i) - f(x - h e_i)) / 2h for every coordinate (restored afterwards).
-template <typename Derived>
-Eigen::VectorXd numeric_gradient(Eigen::MatrixBase<Derived>& x, const std::function<double()>& f, double h = 1e-6) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double saved = x(i);
-    x(i) = saved + h;
-    const double up = f();
-    x(i) = saved - h;
-    const double down = f();
-    x(i) = saved;
-    g(i) = (up - down) / (2 * h);
-  }
-  return g;
-}
-
-// Central differences on O(1) smooth functions with h = 1e-6 err by < 1e-8; a ReLU kink crossed
-// by +-h would show as an O(1) error, which tiny random nets make vanishingly unlikely.
-inline void expect_gradients_close(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric, const char* what) {
-  ASSERT_EQ(analytic.size(), numeric.size()) << what;
-  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
-  for (Eigen::Index i = 0; i < analytic.size(); ++i)
-    ASSERT_NEAR(analytic(i), numeric(i), 1e-6 * scale) << what << " coordinate " << i;
-}
+using rlrepro::testing::expect_gradients_close;
+using rlrepro::testing::numeric_gradient;
 
 struct TinyBatch {
   Eigen::MatrixXd obs, action, next_obs, eps, eta;

@@ -4,7 +4,6 @@
 // The old log-probabilities and old values are set so that ratios and value differences fall on
 // both sides of their clip ranges, away from the kinks.
 #include <cmath>
-#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -12,34 +11,15 @@
 #include "core/rng.hpp"
 #include "dist/categorical.hpp"
 #include "dist/diag_gaussian.hpp"
+#include "tests/support/gradcheck.hpp"
 
 namespace rlrepro::algos {
 namespace {
 
 using MatD = Eigen::MatrixXd;
 using RowD = Eigen::RowVectorXd;
-
-template <typename Derived>
-Eigen::VectorXd numeric_gradient(Eigen::MatrixBase<Derived>& x, const std::function<double()>& f, double h = 1e-6) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double saved = x(i);
-    x(i) = saved + h;
-    const double up = f();
-    x(i) = saved - h;
-    const double down = f();
-    x(i) = saved;
-    g(i) = (up - down) / (2 * h);
-  }
-  return g;
-}
-
-void expect_close(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric, const char* what) {
-  ASSERT_EQ(analytic.size(), numeric.size()) << what;
-  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
-  for (Eigen::Index i = 0; i < analytic.size(); ++i)
-    ASSERT_NEAR(analytic(i), numeric(i), 1e-6 * scale) << what << " coordinate " << i;
-}
+using rlrepro::testing::expect_gradients_close;
+using rlrepro::testing::numeric_gradient;
 
 struct Case {
   bool discrete = false;
@@ -132,9 +112,9 @@ void run_case(const Case& c) {
 
   PpoLossStats scratch;
   const auto f = [&] { return core.loss_and_gradients(mb, scratch); };
-  expect_close(g_pi, numeric_gradient(core.policy_net().params(), f), "policy parameters");
-  expect_close(g_v, numeric_gradient(core.value_net().params(), f), "value parameters");
-  if (!c.discrete) expect_close(g_ls, numeric_gradient(core.log_std(), f), "log-std");
+  expect_gradients_close(g_pi, numeric_gradient(core.policy_net().params(), f), "policy parameters");
+  expect_gradients_close(g_v, numeric_gradient(core.value_net().params(), f), "value parameters");
+  if (!c.discrete) expect_gradients_close(g_ls, numeric_gradient(core.log_std(), f), "log-std");
   // Something flowed everywhere (a zero gradient would pass trivially).
   EXPECT_GT(g_pi.norm(), 1e-3);
   EXPECT_GT(g_v.norm(), 1e-3);

@@ -3,63 +3,26 @@
 // likelihood-ratio term plus the sparse Tsallis regulariser) w.r.t. the policy's, for the Gaussian
 // and the mixture policy and every baseline. The independent computation is a central difference of
 // each loss re-evaluated by forward passes only; also the Q target against its formula.
-#include <functional>
+#include <string>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
 
 #include "algos/spac/spac_core.hpp"
 #include "core/rng.hpp"
+#include "tests/support/gradcheck.hpp"
 
 namespace rlrepro::algos {
 namespace {
 
-template <typename Derived>
-Eigen::VectorXd numeric_gradient(Eigen::MatrixBase<Derived>& x, const std::function<double()>& f, double h = 1e-6) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double saved = x(i);
-    x(i) = saved + h;
-    const double up = f();
-    x(i) = saved - h;
-    const double down = f();
-    x(i) = saved;
-    g(i) = (up - down) / (2 * h);
-  }
-  return g;
-}
+using rlrepro::testing::expect_gradients_close;
+using rlrepro::testing::numeric_gradient;
 
-// Central differences with h = 1e-6 on O(1) smooth functions err by < 1e-8; a ReLU kink crossed
-// by +-h would show as an O(1) error, which tiny random nets make vanishingly unlikely.
-void expect_close(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric, const char* what) {
-  ASSERT_EQ(analytic.size(), numeric.size()) << what;
-  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
-  for (Eigen::Index i = 0; i < analytic.size(); ++i)
-    ASSERT_NEAR(analytic(i), numeric(i), 1e-6 * scale) << what << " coordinate " << i;
-}
-
-struct Tiny {
-  Eigen::MatrixXd obs, action, next_obs;
-  Eigen::RowVectorXd reward, terminated;
+struct Tiny : rlrepro::testing::RandomTransitions {
   SpacBatch<double> view() const { return {obs, action, next_obs, reward, terminated}; }
 };
 
 Tiny tiny(int obs_dim, int act_dim, int B, uint64_t seed) {
-  Rng rng(seed);
-  Tiny t;
-  t.obs.resize(obs_dim, B);
-  t.next_obs.resize(obs_dim, B);
-  t.action.resize(act_dim, B);
-  t.reward.resize(B);
-  t.terminated.resize(B);
-  for (Eigen::Index i = 0; i < t.obs.size(); ++i) t.obs(i) = rng.normal();
-  for (Eigen::Index i = 0; i < t.next_obs.size(); ++i) t.next_obs(i) = rng.normal();
-  for (Eigen::Index i = 0; i < t.action.size(); ++i) t.action(i) = rng.uniform(-0.9, 0.9);
-  for (int i = 0; i < B; ++i) {
-    t.reward(i) = rng.normal();
-    t.terminated(i) = i % 3 == 1 ? 1.0 : 0.0;
-  }
-  return t;
+  return {rlrepro::testing::random_transitions(obs_dim, act_dim, B, seed)};
 }
 
 SpacSettings small(const std::string& policy, const std::string& baseline) {
@@ -87,14 +50,14 @@ TEST_P(SpacLosses, GradientsMatchFiniteDifferences) {
   core.value_loss_and_grad(b);
   const Eigen::VectorXd v_grad = core.value().grads();
   const Eigen::VectorXd v_num = numeric_gradient(core.value().params(), [&] { return core.value_loss_and_grad(b); });
-  expect_close(v_grad, v_num, "V loss");
+  expect_gradients_close(v_grad, v_num, "V loss");
   core.value_loss_and_grad(b);  // restores V(s) of the unperturbed network for the baseline
 
   core.actor_loss_and_grad(b);
   const Eigen::VectorXd pi_grad = core.policy().net().grads();
   EXPECT_GT(pi_grad.norm(), 1e-3);
   const Eigen::VectorXd pi_num = numeric_gradient(core.policy().net().params(), [&] { return core.actor_surrogate(b); });
-  expect_close(pi_grad, pi_num, "actor surrogate");
+  expect_gradients_close(pi_grad, pi_num, "actor surrogate");
 
   core.compute_q_target(b);
   Eigen::RowVectorXd vbar(B);
@@ -107,7 +70,7 @@ TEST_P(SpacLosses, GradientsMatchFiniteDifferences) {
   core.critic_loss_and_grad(b);
   const Eigen::VectorXd q_grad = core.critic().net().grads();
   const Eigen::VectorXd q_num = numeric_gradient(core.critic().net().params(), [&] { return core.critic_loss_and_grad(b); });
-  expect_close(q_grad, q_num, "Q loss");
+  expect_gradients_close(q_grad, q_num, "Q loss");
 }
 
 INSTANTIATE_TEST_SUITE_P(PoliciesAndBaselines, SpacLosses,
@@ -133,7 +96,7 @@ TEST(SpacRegulariser, GradientOfClosedFormMatchesFiniteDifferences) {
       return -0.35 * (1.0 - check.pi_sq.head(5).array()).mean();
     });
     EXPECT_GT(analytic.norm(), 1e-4) << policy;
-    expect_close(analytic, numeric, policy);
+    expect_gradients_close(analytic, numeric, policy);
   }
 }
 

@@ -1,63 +1,26 @@
 #pragma once
-// Shared by the DDPG/TD3 tests: central finite differences (the independent computation every
-// analytic gradient is checked against), independent forward passes and tiny double batches.
-#include <functional>
+// Shared by the DDPG/TD3 tests: the suite's central differences (tests/support/gradcheck.hpp),
+// independent forward passes and tiny double batches.
+#include <cstdint>
+#include <variant>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "algos/deterministic/deterministic_core.hpp"
 #include "core/rng.hpp"
+#include "tests/support/gradcheck.hpp"
 
 namespace rlrepro::algos::testing {
 
-// d f / d x_i by (f(x + h e_i) - f(x - h e_i)) / 2h for every coordinate (restored afterwards).
-template <typename Derived>
-Eigen::VectorXd numeric_gradient(Eigen::MatrixBase<Derived>& x, const std::function<double()>& f, double h = 1e-6) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double saved = x(i);
-    x(i) = saved + h;
-    const double up = f();
-    x(i) = saved - h;
-    const double down = f();
-    x(i) = saved;
-    g(i) = (up - down) / (2 * h);
-  }
-  return g;
-}
+using rlrepro::testing::expect_gradients_close;
+using rlrepro::testing::numeric_gradient;
 
-// Central differences with h = 1e-6 on O(1) smooth functions err by < 1e-8; a ReLU kink crossed
-// by +-h would show as an O(1) error, which the tiny random nets here make vanishingly unlikely.
-inline void expect_gradients_close(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric, const char* what) {
-  ASSERT_EQ(analytic.size(), numeric.size()) << what;
-  const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
-  for (Eigen::Index i = 0; i < analytic.size(); ++i)
-    ASSERT_NEAR(analytic(i), numeric(i), 1e-6 * scale) << what << " coordinate " << i;
-}
-
-struct TinyBatch {
-  Eigen::MatrixXd obs, action, next_obs;
-  Eigen::RowVectorXd reward, terminated;
+struct TinyBatch : rlrepro::testing::RandomTransitions {
   DeterministicBatch<double> view() const { return {obs, action, next_obs, reward, terminated}; }
 };
 
 inline TinyBatch tiny_batch(int obs_dim, int act_dim, int B, uint64_t seed) {
-  Rng rng(seed);
-  TinyBatch b;
-  b.obs.resize(obs_dim, B);
-  b.next_obs.resize(obs_dim, B);
-  b.action.resize(act_dim, B);
-  b.reward.resize(B);
-  b.terminated.resize(B);
-  for (Eigen::Index i = 0; i < b.obs.size(); ++i) b.obs(i) = rng.normal();
-  for (Eigen::Index i = 0; i < b.next_obs.size(); ++i) b.next_obs(i) = rng.normal();
-  for (Eigen::Index i = 0; i < b.action.size(); ++i) b.action(i) = rng.uniform(-0.9, 0.9);
-  for (int i = 0; i < B; ++i) {
-    b.reward(i) = rng.normal();
-    b.terminated(i) = i % 3 == 1 ? 1.0 : 0.0;
-  }
-  return b;
+  return {rlrepro::testing::random_transitions(obs_dim, act_dim, B, seed)};
 }
 
 // A net's output computed from scratch, layer by layer, from its flat parameters (W column-major
