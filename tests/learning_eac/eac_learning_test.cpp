@@ -2,11 +2,13 @@
 // steps. Every hyperparameter is the EAC default (eac_settings.hpp: the replication's SAC-v1 base,
 // 256-256, lr 3e-4, batch 256, tau 0.005, beta 0.2, first update and end of the random phase at
 // 10,000 steps). The evaluation: 10 deterministic episodes every 1,000 steps; the test stops at the
-// first evaluation that reaches the threshold ("within N steps"). The loop mirrors
+// first evaluation that reaches the threshold ("within N steps"). Three seeds (0, 1, 2), each its own
+// TEST so ctest -j runs them side by side; each must pass on its own. The loop mirrors
 // impl/train/trainer.cpp (random start, act, observe, update, separate eval env) and prints the
 // runtime and the diagnostics of the last 1,000 steps.
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +38,12 @@ double evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
 int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed, int64_t max_steps, double threshold) {
   configure_eigen_caches();
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  const auto report = [&](const char* outcome, int64_t step) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
+                outcome, (long long)step, wall, double(std::clock() - cpu0) / CLOCKS_PER_SEC);
+  };
   auto env = make_env(env_name);
   auto eval_env = make_env(env_name);
   auto agent = make_eac_agent(s, env->observation_space(), env->action_space(), seed);
@@ -63,16 +71,24 @@ int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed
       std::printf("\n");
       std::fflush(stdout);
       diag.reset();
-      if (ret >= threshold) return step;
+      if (ret >= threshold) {
+        report("threshold met", step);
+        return step;
+      }
     }
   }
+  report("threshold NOT met", max_steps);
   return -1;
 }
 
-TEST(EacLearning, InvertedPendulum) {
-  const int64_t reached = steps_to_reach("InvertedPendulum-v4", EacSettings{}, 1, 30000, 900.0);
-  EXPECT_GT(reached, 0) << "no evaluation reached 900 within 30,000 steps";
+void expect_inverted_pendulum_reaches_900(uint64_t seed) {
+  const int64_t reached = steps_to_reach("InvertedPendulum-v4", EacSettings{}, seed, 30000, 900.0);
+  EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached 900 within 30,000 steps";
 }
+
+TEST(EacLearning, InvertedPendulumSeed0) { expect_inverted_pendulum_reaches_900(0); }
+TEST(EacLearning, InvertedPendulumSeed1) { expect_inverted_pendulum_reaches_900(1); }
+TEST(EacLearning, InvertedPendulumSeed2) { expect_inverted_pendulum_reaches_900(2); }
 
 }  // namespace
 }  // namespace rlrepro::algos

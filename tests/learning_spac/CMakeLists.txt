@@ -1,1 +1,1 @@
-rlrepro_gtest(learning_spac LIBS rlrepro_algos rlrepro_envs LABELS learning TIMEOUT 600)
+rlrepro_gtest(learning_spac LIBS rlrepro_algos rlrepro_envs LABELS learning TIMEOUT 1200)

@@ -6,9 +6,11 @@
 //     steps (5,000 random start steps, as SAC's learning test).
 // Every other hyperparameter is the registered default (SAC's where the paper is silent, alpha 0.2).
 // Evaluation every 1,000 steps; the test stops at the first evaluation that meets the threshold.
-// Each test prints its wall time (it is not asserted).
+// Three seeds (0, 1, 2) per task, each its own TEST so ctest -j runs them side by side; each must
+// pass on its own (no best-of). Each test prints its wall and CPU time (neither is asserted).
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include <gtest/gtest.h>
 
@@ -48,6 +50,7 @@ int64_t steps_to(const std::string& env_name, const SpacSettings& s, uint64_t se
                  Good good) {
   configure_eigen_caches();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
   auto env = make_env(env_name);
   auto eval_env = make_env(env_name);
   auto agent = make_spac_agent(s, env->observation_space(), env->action_space(), seed);
@@ -77,28 +80,37 @@ int64_t steps_to(const std::string& env_name, const SpacSettings& s, uint64_t se
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s seed %llu: wall %.1f s\n", env_name.c_str(), (unsigned long long)seed, wall);
+  const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
+              reached > 0 ? "threshold met" : "threshold NOT met", (long long)(reached > 0 ? reached : max_steps), wall, cpu);
   return reached;
 }
 
-TEST(SpacLearning, MultiGoalReachesGoals) {
+void expect_multigoal_reaches_goals(uint64_t seed) {
   SpacSettings s;
   s.policy = "mixture";
   s.components = 4;
   s.hidden = {100, 100};
   s.start_steps = 1000;
   const int64_t reached =
-      steps_to("MultiGoal-v0", s, 1, 10000, 20, [](const Eval& e) { return e.terminated_fraction >= 0.8; });
-  EXPECT_GT(reached, 0) << "no evaluation reached a goal in 80% of episodes within 10,000 steps";
+      steps_to("MultiGoal-v0", s, seed, 10000, 20, [](const Eval& e) { return e.terminated_fraction >= 0.8; });
+  EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached a goal in 80% of episodes within 10,000 steps";
 }
 
-TEST(SpacLearning, InvertedPendulum) {
+void expect_inverted_pendulum_reaches_950(uint64_t seed) {
   SpacSettings s;
   s.start_steps = 5000;
   const int64_t reached =
-      steps_to("InvertedPendulum-v4", s, 1, 30000, 10, [](const Eval& e) { return e.mean_return >= 950; });
-  EXPECT_GT(reached, 0) << "no evaluation reached 950 within 30,000 steps";
+      steps_to("InvertedPendulum-v4", s, seed, 30000, 10, [](const Eval& e) { return e.mean_return >= 950; });
+  EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached 950 within 30,000 steps";
 }
+
+TEST(SpacLearning, MultiGoalReachesGoalsSeed0) { expect_multigoal_reaches_goals(0); }
+TEST(SpacLearning, MultiGoalReachesGoalsSeed1) { expect_multigoal_reaches_goals(1); }
+TEST(SpacLearning, MultiGoalReachesGoalsSeed2) { expect_multigoal_reaches_goals(2); }
+TEST(SpacLearning, InvertedPendulumSeed0) { expect_inverted_pendulum_reaches_950(0); }
+TEST(SpacLearning, InvertedPendulumSeed1) { expect_inverted_pendulum_reaches_950(1); }
+TEST(SpacLearning, InvertedPendulumSeed2) { expect_inverted_pendulum_reaches_950(2); }
 
 }  // namespace
 }  // namespace rlrepro::algos

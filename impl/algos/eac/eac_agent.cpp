@@ -1,6 +1,7 @@
 #include "algos/eac/eac_agent.hpp"
 
 #include "algos/common/action_scaling.hpp"
+#include "algos/common/gemm_cost.hpp"
 #include "algos/eac/eac_core.hpp"
 #include "core/error.hpp"
 #include "replay/replay_buffer.hpp"
@@ -9,7 +10,7 @@ namespace rlrepro::algos {
 
 namespace {
 
-class EacAgent final : public Agent {
+class EacAgent final : public Agent, public HasUpdateCost {
  public:
   EacAgent(const EacSettings& s, const Space& obs_space, const Space& act_space, uint64_t seed)
       : s_(s), scaling_(act_space), obs_dim_(obs_space.flat_dim()), act_dim_(scaling_.dim()),
@@ -61,6 +62,7 @@ class EacAgent final : public Agent {
 
   int64_t random_start_steps() const override { return s_.start_steps; }
   std::vector<std::string> diagnostic_names() const override { return names_; }
+  UpdateCost update_cost() const override { return core_.update_cost(s_.batch_size); }
 
   void save(ArchiveWriter& w) const override {
     core_.save(w, "agent.eac.");

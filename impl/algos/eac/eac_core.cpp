@@ -253,6 +253,35 @@ void EacCore<T>::update(const EacBatch<T>& b, Rng& noise, EacUpdateStats& st) {
 }
 
 template <typename T>
+UpdateCost EacCore<T>::update_cost(int B) const {
+  UpdateCost c;
+  const auto& pi = policy_.net();
+  const auto& model = transition_.net();
+  const auto& inverse = inverse_.net();
+  add_forward(model, B, c);  // J_P: P_xi(s'|s, a) of replayed transitions
+  add_backward(model, B, true, 0, c);
+  add_forward(pi, B, c);  // u, a~ ~ pi(s)
+  add_forward(model, B, c);  // s^ ~ P_xi(.|s, a~)
+  add_forward(inverse, B, c);  // p_chi(u|s, s^)
+  for (const auto& q : q_) add_forward(q.net(), B, c);  // Q_l(s, a~)
+  // dJ_pi/da~: every critic's action-gradient pass runs over all B columns (the columns of which it
+  // is not the minimum carry a zero gradient), then through p_chi into s^, P_xi into a~, and the policy.
+  for (const auto& q : q_) add_backward(q.net(), B, false, action_dim_, c);
+  add_backward(inverse, B, false, obs_dim_, c);
+  add_backward(model, B, false, action_dim_, c);
+  add_backward(pi, B, true, 0, c);
+  add_backward(inverse, B, true, 0, c);  // J_p, on the forward pass above
+  add_forward(v_, B, c);  // J_V
+  add_backward(v_, B, true, 0, c);
+  add_forward(v_target_, B, c);  // Vbar(s')
+  for (const auto& q : q_) {  // J_Q_l
+    add_forward(q.net(), B, c);
+    add_backward(q.net(), B, true, 0, c);
+  }
+  return c;
+}
+
+template <typename T>
 void EacCore<T>::save(ArchiveWriter& w, const std::string& p) const {
   policy_.save(w, p + "policy.");
   policy_opt_.save(w, p + "policy_opt");

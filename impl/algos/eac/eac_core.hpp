@@ -41,8 +41,12 @@
 //  (e) P_xi predicts the change of state by default (mean = s + m_xi); the text writes P_xi(s'|s,a)
 //      only. Both models bound log sigma smoothly to (model_log_std_min, model_log_std_max) (Sec. 4.3).
 //  (f) beta, alpha (reward_scale) and sizes: eac_settings.hpp.
+//  (g) The schedule: one update of all five objectives per env step (the replication: "at every
+//      iteration"), the first at env step start_steps after uniformly random actions (SAC v1's).
+//  (h) The evaluation action: tanh of the policy's mean (SAC's), scaled to the env's box.
 #include <vector>
 
+#include "algos/common/gemm_cost.hpp"
 #include "algos/common/q_critic.hpp"
 #include "algos/common/squashed_gaussian_policy.hpp"
 #include "algos/eac/eac_settings.hpp"
@@ -98,6 +102,8 @@ class EacCore {
   GaussianModel<T>& transition() { return transition_; }
   GaussianModel<T>& inverse() { return inverse_; }
 
+  // The GEMMs of one update() on `batch` columns, the transition and inverse models included.
+  UpdateCost update_cost(int batch) const;
   void save(ArchiveWriter& w, const std::string& prefix) const;
   void load(const ArchiveReader& r, const std::string& prefix);
 

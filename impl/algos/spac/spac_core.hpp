@@ -3,7 +3,10 @@
 // minibatch, templated on the scalar so the tests can check every loss and gradient in double.
 //
 // Derivation. The formulas of our copy of the paper are damaged; what is certain (issue 9) and
-// re-derived here:
+// re-derived here. The paper numbers four displays: (1) the regularised MDP objective E[r] + C(pi),
+// (2) and (3) the soft and the sparse optimal policies (Sec. III), and (4) the gradient of L_V
+// (Sec. IV-B); the rest are unnumbered and cited below by section, with our own tags (eq. P, V, Q)
+// for the three losses. (D2) is (1) with C = alpha W.
 //
 // (D1) Sparse Tsallis entropy of a density (Lee et al.'s 1/2 sum_a pi (1 - pi) carried to densities):
 //        W(pi)(s) = 1/2 (1 - int pi(a|s)^2 da) = 1/2 E_{a~pi}[1 - pi(a|s)].
@@ -54,7 +57,18 @@
 //     gradient of E_a[Q(s, clip(a))] -- the critic of clipped actions is exactly the env's;
 //   - all three losses use the networks as they were at the start of the update (same sample a_b),
 //     then all three optimisers step (as SAC v1's reference code and sac_core's v1 path);
-//   - SAC's defaults where the paper is silent (see spac_settings.hpp).
+//   - the update schedule: Algorithm 1 (damaged) takes its gradient steps after each episode's
+//     roll-out, with no count of steps and a garbled "(1 - gamma) grad L" line; we take SAC's one
+//     update per env step (updates_per_step) after start_steps uniformly random steps;
+//   - the network sizes for MuJoCo: Sec. V-B says only that all methods share "identical
+//     multi-layer perceptrons"; we use 256-256 ReLU (Sec. V-C's Torcs networks and SAC's); 100-100
+//     for the multi-goal worlds (Sec. V-A). The value of alpha: never stated (Fig. 4 sweeps it
+//     without numbers in our text); SAC's 0.2;
+//   - the policy's parameterisation: unsquashed (no tanh, so E_pi[pi] has a closed form), log-std
+//     clamped to [-20, 2], mixture weights a softmax of logits (spac_policy.hpp);
+//   - the evaluation action (the paper does not say how it evaluates): the Gaussian's mean, or the
+//     mean of the most probable mixture component, clipped to the box;
+//   - SAC's defaults for everything else (see spac_settings.hpp).
 #include <vector>
 
 #include "algos/common/gemm_cost.hpp"
