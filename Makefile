@@ -5,6 +5,8 @@ JOBS    ?= $(shell nproc)
 PAPER   ?=
 BUDGET  ?= short
 LABEL   ?=
+EXECUTOR ?= local
+SLURM_ARGS ?=
 CMAKE_ARGS ?=
 RLREPRO := $(BUILD)/bin/rlrepro
 
@@ -28,9 +30,9 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure --timeout 1200 -j $(JOBS) $(if $(LABEL),-L $(LABEL),)
 
 replicate: build
-	@if [ -z "$(PAPER)" ]; then echo "usage: make replicate PAPER=<id> [BUDGET=smoke|short|full] [JOBS=n]"; \
+	@if [ -z "$(PAPER)" ]; then echo "usage: make replicate PAPER=<id> [BUDGET=smoke|short|full] [JOBS=n] [EXECUTOR=local|slurm] [SLURM_ARGS=...]"; \
 	  $(RLREPRO) replicate --list 2>/dev/null || true; exit 2; fi
-	$(RLREPRO) replicate --paper $(PAPER) --budget $(BUDGET) --jobs $(JOBS)
+	$(RLREPRO) replicate --paper $(PAPER) --budget $(BUDGET) --jobs $(JOBS) --executor $(EXECUTOR) $(SLURM_ARGS)
 
 bench: build
 	$(RLREPRO) bench nn

@@ -11,6 +11,8 @@
 #include "core/error.hpp"
 #include "replicate/engine.hpp"
 #include "replicate/local_executor.hpp"
+#include "replicate/slurm_executor.hpp"
+#include "replicate/slurm_status.hpp"
 
 namespace {
 
@@ -56,7 +58,9 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
   struct Args {
     rp::ReplicateOptions opt;
     PathArgs paths;
-    bool list = false, no_report = false, no_figures = false;
+    bool list = false, no_report = false, no_figures = false, status = false;
+    std::string executor = "local";
+    rp::SlurmOptions slurm;
   };
   auto a = std::make_shared<Args>();
   a->opt.jobs = default_jobs();
@@ -64,12 +68,32 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
   cmd->add_option("--paper", a->opt.paper, "Paper id (reference/<id>.toml)");
   cmd->add_option("--budget", a->opt.budget, "smoke | short | full (the file's [budget.*])")->default_val("short");
   cmd->add_option("--jobs", a->opt.jobs, "Runs side by side (default: cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--executor", a->executor, "local (a process pool on this machine) | slurm (one job array)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->default_val("local");
   cmd->add_flag("--dry-run", a->opt.dry_run, "Print the grid and its estimated cost, run nothing");
   cmd->add_flag("--list", a->list, "List the papers and their budgets");
   cmd->add_flag("--no-report", a->no_report, "Stop after the analysis");
   cmd->add_flag("--no-figures", a->no_figures, "Write the report without running the plotting script");
   add_path_options(cmd, a->paths);
-  cmd->callback([a] {
+  // Slurm: every option below needs --executor slurm (except --status, which reads the record).
+  std::vector<CLI::Option*> slurm_only = {
+      cmd->add_option("--partition", a->slurm.sbatch.partition, "Slurm partition (default: the cluster's default)"),
+      cmd->add_option("--time", a->slurm.sbatch.time, "Time limit per run, as sbatch --time (e.g. 2:00:00)"),
+      cmd->add_option("--cpus-per-task", a->slurm.sbatch.cpus_per_task, "CPUs per run (sbatch --cpus-per-task)")
+          ->check(CLI::PositiveNumber),
+      cmd->add_option("--mem", a->slurm.sbatch.mem, "Memory per run, as sbatch --mem (e.g. 2G)"),
+      cmd->add_option("--max-parallel", a->slurm.sbatch.max_parallel,
+                      "Tasks of the array running at once (sbatch --array=0-N%K; 0: no limit)")
+          ->check(CLI::NonNegativeNumber),
+      cmd->add_option("--sbatch-arg", a->slurm.sbatch.extra, "Extra sbatch argument, passed as it is; repeatable; write it with = (--sbatch-arg=--qos=low)")
+          ->allow_extra_args(false),
+      cmd->add_flag("--detach", a->slurm.detach, "Return after submitting; follow with --status, rerun to analyze"),
+      cmd->add_option("--poll-interval", a->slurm.poll_interval_s, "Seconds between scontrol queries while waiting")
+          ->check(CLI::PositiveNumber),
+  };
+  cmd->add_flag("--status", a->status, "Report the state of this paper's and budget's last Slurm submission");
+  cmd->callback([a, slurm_only] {
     const rp::EnginePaths paths = a->paths.resolve();
     if (a->list) {
       for (const auto& id : rp::list_papers(paths.source)) {
@@ -82,10 +106,26 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
       return;
     }
     if (a->opt.paper.empty()) rlrepro::fail("replicate: --paper is required (papers: ", rlrepro::join(rp::list_papers(paths.source)), ")");
+    const fs::path submissions = rp::results_dir(paths, a->opt.paper, a->opt.budget) / "slurm";
+    if (a->status) {
+      rp::load_paper(paths, a->opt.paper);  // an unknown paper is named as such, not as "no submission"
+      rp::print_status(rp::SubmissionLog(submissions), rp::SlurmClient(), std::cout);
+      return;
+    }
+    if (a->executor != "slurm")
+      for (const CLI::Option* o : slurm_only)
+        if (o->count() > 0) rlrepro::fail(o->get_name(), " needs --executor slurm");
     a->opt.report = !a->no_report;
     a->opt.figures = !a->no_figures;
     std::unique_ptr<rp::Executor> executor;
-    if (!a->opt.dry_run) executor = std::make_unique<rp::LocalExecutor>(self_executable(), a->opt.jobs);
+    // A dry run prints the plan only: nothing is checked against a cluster or started.
+    if (a->opt.dry_run) {
+    } else if (a->executor == "slurm") {
+      a->slurm.sbatch.job_name = "rlrepro-" + a->opt.paper + "-" + a->opt.budget;
+      executor = std::make_unique<rp::SlurmExecutor>(self_executable(), submissions, a->slurm, std::cout);
+    } else {
+      executor = std::make_unique<rp::LocalExecutor>(self_executable(), a->opt.jobs);
+    }
     const int not_complete = rp::replicate(paths, a->opt, executor.get(), check_runner(), std::cout);
     if (not_complete) std::cout << "[replicate] " << not_complete << " runs did not complete (see the report's Runs section)\n";
   });

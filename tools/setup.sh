@@ -9,8 +9,10 @@ packages=(
   googletest libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libboost-math-dev libpng-dev
   python3-matplotlib python3-numpy python3-scipy
+  slurmctld slurmd slurm-client munge
 )
-# Optional extras (Slurm for the cluster executor's tests) are listed in tools/setup-slurm.sh.
+# Slurm: the cluster executor (--executor slurm) and its integration tests (tests/slurm/), which
+# start a private single-node cluster; nothing here starts a daemon.
 
 missing=()
 for p in "${packages[@]}"; do

@@ -201,27 +201,35 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* e
   const Reference ref = load_paper(paths, opt.paper);
   const GridPlan plan = expand_grid(ref, opt.budget, paths.runs);
   const CostModel cost = CostModel::from_runs(paths.runs / ref.id);
-  out << describe_plan(ref, plan, cost, opt.jobs) << std::flush;
-  if (opt.dry_run) return 0;
-  if (!executor) fail("replicate: no executor");
-
   std::vector<RunJob> all = jobs_for(plan, cost), todo;
   for (auto& j : all)
     if (!fs::exists(j.dir / "final.json")) todo.push_back(j);
+  const int parallel = executor ? executor->parallel_slots(todo.size()) : opt.jobs;
+  out << describe_plan(ref, plan, cost, parallel) << std::flush;
+  if (opt.dry_run) return 0;
+  if (!executor) fail("replicate: no executor");
+
   out << "[replicate] " << all.size() - todo.size() << " of " << all.size() << " runs already complete; running "
-      << todo.size() << " with the " << executor->name() << " executor (" << opt.jobs << " jobs)\n"
+      << todo.size() << " with the " << executor->name() << " executor (" << parallel << " at a time)\n"
       << std::flush;
   const auto t0 = std::chrono::steady_clock::now();
-  ConsoleProgress progress(todo, opt.jobs, all.size() - todo.size(), out);
+  ConsoleProgress progress(todo, parallel, all.size() - todo.size(), out);
   const std::vector<JobOutcome> outcomes = executor->run_all(todo, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A batch system took the runs to run later (--detach): analysis waits for a rerun.
+  const size_t submitted = static_cast<size_t>(
+      std::count_if(outcomes.begin(), outcomes.end(), [](const JobOutcome& o) { return o.status == "submitted"; }));
+  if (submitted > 0) {
+    out << "[replicate] " << submitted << " runs submitted; no analysis until they are done (rerun this command)\n";
+    return 0;
+  }
 
   std::map<std::string, int> counts;
   for (const auto& o : outcomes) ++counts[o.status];
   const fs::path rdir = results_dir(paths, ref.id, opt.budget);
   fs::create_directories(rdir);
   write_file_atomic(rdir / "execution.json", json{{"executor", executor->name()},
-                                                  {"jobs", opt.jobs},
+                                                  {"jobs", parallel},
                                                   {"host", host_name()},
                                                   {"wall_s", wall},
                                                   {"runs_total", all.size()},

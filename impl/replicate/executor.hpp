@@ -22,7 +22,9 @@ struct RunJob {
 };
 
 struct JobOutcome {
-  std::string status;  // complete | diverged | failed (final.json) | crashed (no final.json) | busy (locked)
+  // complete | diverged | failed (final.json) | crashed (no final.json) | busy (locked) |
+  // submitted (handed to a batch system that runs it later: a detached Slurm submission)
+  std::string status;
   std::string message;
   double wall_s = 0.0;  // wall clock of this attempt
 };
@@ -42,6 +44,8 @@ class Executor {
  public:
   virtual ~Executor() = default;
   virtual std::string name() const = 0;
+  // How many of `pending` jobs run side by side (for the plan's estimate and the ETA).
+  virtual int parallel_slots(size_t pending) const = 0;
   // Runs every job (each to completion, failure or crash) and returns one outcome per job.
   virtual std::vector<JobOutcome> run_all(const std::vector<RunJob>& jobs, ExecutionObserver& observer) = 0;
 };

@@ -1,6 +1,8 @@
 #pragma once
 // A local pool of `jobs` train processes (fork + exec of `program`, normally /proc/self/exe), each
 // writing its output to <run>/train.log.
+#include <algorithm>
+
 #include "replicate/executor.hpp"
 
 namespace rlrepro::replicate {
@@ -9,6 +11,9 @@ class LocalExecutor : public Executor {
  public:
   LocalExecutor(std::filesystem::path program, int jobs);
   std::string name() const override { return "local"; }
+  int parallel_slots(size_t pending) const override {
+    return static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs_), std::max<size_t>(1, pending)));
+  }
   std::vector<JobOutcome> run_all(const std::vector<RunJob>& jobs, ExecutionObserver& observer) override;
 
  private:
