@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 
 #include "core/build_info.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "replicate/one_sample.hpp"
@@ -12,6 +15,7 @@
 #include "stats/bootstrap.hpp"
 #include "stats/compare.hpp"
 #include "stats/descriptive.hpp"
+#include "stats/equivalence.hpp"
 #include "stats/holm.hpp"
 #include "stats/mann_whitney.hpp"
 #include "stats/power.hpp"
@@ -64,6 +68,12 @@ json sample_json(const Reference& ref, const std::string& claim_id, const std::s
             {"samples", s.values},
             {"n", s.values.size()},
             {"excluded", s.excluded}};
+  if (!s.origins.empty()) {
+    json origins = json::array();
+    for (const auto& o : s.origins)
+      origins.push_back({{"run", o.hash}, {"commit", o.commit.empty() ? json(nullptr) : json(o.commit)}, {"dirty", o.dirty}});
+    j["origins"] = std::move(origins);
+  }
   if (!s.values.empty()) j["mean"] = stats::mean(s.values);
   if (s.values.size() >= 2) {
     const MeanInterval ci = t_interval(s.values);
@@ -134,6 +144,71 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
       row.p_claim = cmp.welch.p;
       row.p_opp = stats::welch_t_test(y, x, stats::Alternative::greater).p;
       row.j["welch"] = {{"t", cmp.welch.t}, {"df", cmp.welch.df}};
+    }
+  }
+  row.j["effect"] = effect;
+  return row;
+}
+
+// "first and second are equivalent within the margin" (tost), or "first is not worse than second
+// by more than the margin" (noninferiority), on one env.
+Row equivalence_row(const Reference& ref, const Claim& c, const std::string& first, const std::string& second,
+                    const std::string& env, const SampleSource& source) {
+  const MetricSpec m = metric_spec(c, ref);
+  const GroupSample sa = source(first, env, m);
+  const GroupSample sb = source(second, env, m);
+  Row row;
+  const bool tost = c.test == "tost";
+  row.j = {{"env", env},
+           {"label", tost ? first + " ≈ " + second : first + " not worse than " + second},
+           {"first", sample_json(ref, c.id, first, env, sa)},
+           {"second", sample_json(ref, c.id, second, env, sb)},
+           {"test", c.test}};
+  if (sa.values.size() < 2 || sb.values.size() < 2) {
+    row.unusable_reason = cat("too few usable runs (", first, ": ", sa.values.size(), ", ", second, ": ",
+                              sb.values.size(), "; at least 2 each)");
+    return row;
+  }
+  // As in compare_row, a lower-is-better metric is negated, so "worse" is always "below".
+  const double sign = c.direction == "lower" ? -1.0 : 1.0;
+  std::vector<double> x, y;
+  for (double v : sa.values) x.push_back(sign * v);
+  for (double v : sb.values) y.push_back(sign * v);
+  const double margin = c.margin_rel ? *c.margin_rel * std::fabs(0.5 * (stats::mean(sa.values) + stats::mean(sb.values)))
+                                     : c.margin_for(env);
+  row.j["margin"] = margin;
+  if (c.margin_rel) row.j["margin_rule"] = cat(*c.margin_rel, " x |mean of the two group means|");
+  if (!(margin > 0)) {
+    row.unusable_reason = "the relative margin is zero (both group means are zero)";
+    return row;
+  }
+  row.usable = true;
+  const double diff = stats::mean(x) - stats::mean(y);
+  const double low = -margin, high = tost ? margin : INFINITY;
+  json effect = {{"mean_difference", diff}, {"region", {low, tost ? json(high) : json("inf")}}};
+  if (all_equal(x) && all_equal(y)) {
+    // Zero spread: the difference is known exactly.
+    const bool inside = diff > low && diff < high;
+    row.p_claim = inside ? 0.0 : 1.0;
+    row.p_opp = inside ? 1.0 : 0.0;
+    row.j["note"] = "every run of both groups gave the same value; the difference is exact";
+  } else {
+    // The non-inferiority test is the lower half of TOST over (-margin, margin): its p-values at
+    // the lower bound do not depend on the upper one.
+    const stats::TostResult t = stats::welch_tost(x, y, -margin, margin);
+    const auto ci = stats::welch_difference_interval(x, y, 1.0 - 2.0 * ref.stats.alpha);
+    const auto ci95 = stats::welch_difference_interval(x, y, 0.95);
+    effect["ci_1m2alpha"] = {ci.low, ci.high};
+    effect["ci95"] = {ci95.low, ci95.high};
+    row.j["welch"] = {{"df", t.df}, {"t_low", t.t_low}, {"standard_error", t.standard_error}};
+    if (tost) {
+      row.j["welch"]["t_high"] = t.t_high;
+      row.p_claim = t.p;
+      // Outside the region on either side: the two one-sided tests, Bonferroni over the two sides.
+      row.p_opp = std::min(1.0, 2.0 * std::min(t.p_below_low, t.p_above_high));
+    } else {
+      row.p_claim = t.p_above_low;
+      row.p_opp = t.p_below_low;
     }
   }
   row.j["effect"] = effect;
@@ -285,7 +360,12 @@ std::vector<Row> rows_of(const Reference& ref, const Claim& c, const SampleSourc
   };
   for (const auto& env : c.envs) {
     switch (c.kind) {
+      case ClaimKind::equivalence:
+        for (const auto& [a, b] : c.pairs)
+          guarded([&] { return equivalence_row(ref, c, a, b, env, source); }, env, a + " vs " + b);
+        break;
       case ClaimKind::compare:
+      case ClaimKind::count:
         for (const auto& [b, w] : c.pairs)
           guarded([&] { return compare_row(ref, c, b, w, env, source); }, env, b + " vs " + w);
         break;
@@ -337,15 +417,23 @@ void decide_row(Row& r, double alpha, int family_size, double target_power) {
     }
     return;
   }
+  const std::string test = r.j.value("test", "");
+  const bool margin_test = test == "tost" || test == "noninferiority";
   if (std::isfinite(pc) && pc < alpha) {
     r.verdict = kReproduced;
-    r.reason = cat("claimed direction significant (Holm-adjusted p = ", fmt_p(pc), ")");
+    r.reason = cat(test == "tost"             ? "equivalence within the margin shown"
+                   : test == "noninferiority" ? "non-inferiority within the margin shown"
+                                              : "claimed direction significant",
+                   " (Holm-adjusted p = ", fmt_p(pc), ")");
   } else if (std::isfinite(po) && po < alpha) {
     r.verdict = kNotReproduced;
-    r.reason = cat("the opposite direction is significant (Holm-adjusted p = ", fmt_p(po), ")");
+    r.reason = cat(margin_test ? "the difference is shown to lie beyond the margin" : "the opposite direction is significant",
+                   " (Holm-adjusted p = ", fmt_p(po), ")");
   } else {
     r.verdict = kInconclusive;
-    r.reason = cat("neither direction significant (Holm-adjusted p = ", fmt_p(pc), ")");
+    r.reason = cat(margin_test ? "the difference's interval straddles the margin: neither shown"
+                               : "neither direction significant",
+                   " (Holm-adjusted p = ", fmt_p(pc), ")");
     if (r.has_power) {
       // Seeds needed at the strictest Holm level (alpha / family size), the honest worst case.
       const double a = alpha / std::max(1, family_size);
@@ -383,6 +471,41 @@ std::string aggregate(const std::vector<Row>& rows, const std::string& require, 
   return kInconclusive;
 }
 
+// kind count: an env is a win when `better` beats every one of `worse` there (all its rows
+// reproduced), a loss when some row shows the opposite, undecided otherwise.
+std::string aggregate_count(const Claim& c, const std::vector<Row>& rows, std::string& reason, json& per_env) {
+  int wins = 0, losses = 0;
+  per_env = json::array();
+  for (const auto& env : c.envs) {
+    int rep = 0, opp = 0, total = 0;
+    for (const auto& r : rows) {
+      if (r.j.value("env", "") != env) continue;
+      ++total;
+      rep += r.verdict == kReproduced;
+      opp += r.verdict == kNotReproduced;
+    }
+    const char* outcome = opp > 0 ? "loss" : (total > 0 && rep == total ? "win" : "undecided");
+    wins += std::string(outcome) == "win";
+    losses += std::string(outcome) == "loss";
+    per_env.push_back({{"env", env}, {"outcome", outcome}, {"rows", total}, {"reproduced", rep}, {"opposite", opp}});
+  }
+  const int n = static_cast<int>(c.envs.size());
+  const int undecided = n - wins - losses;
+  const std::string tally = cat(wins, " of ", n, " envs shown, ", losses, " shown against, ", undecided, " undecided");
+  if (c.at_least) {
+    const int k = *c.at_least;
+    reason = cat(tally, "; the claim needs at least ", k);
+    if (wins >= k) return kReproduced;
+    if (n - losses < k) return kNotReproduced;
+    return kInconclusive;
+  }
+  const int k = *c.at_most;
+  reason = cat(tally, "; the claim allows at most ", k);
+  if (wins > k) return kNotReproduced;
+  if (losses >= n - k) return kReproduced;
+  return kInconclusive;
+}
+
 json claim_header(const Claim& c) {
   json j = {{"id", c.id}, {"says", c.says}, {"where", c.where}, {"kind", to_string(c.kind)}, {"budgets", c.budgets}};
   if (!c.note.empty()) j["note"] = c.note;
@@ -390,15 +513,68 @@ json claim_header(const Claim& c) {
   if (!c.test.empty()) j["test"] = c.test;
   if (!c.direction.empty()) j["direction"] = c.direction;
   if (!c.envs.empty()) j["envs"] = c.envs;
-  j["require"] = c.require;
+  if (c.kind != ClaimKind::count) j["require"] = c.require;
   j["groups"] = c.groups();
   if (c.kind == ClaimKind::analytic) j["check"] = c.check;
+  if (c.margin) j["margin"] = *c.margin;
+  if (!c.margins.empty()) j["margin"] = c.margins;
+  if (c.margin_rel) j["margin_rel"] = *c.margin_rel;
+  if (c.at_least) j["at_least"] = *c.at_least;
+  if (c.at_most) j["at_most"] = *c.at_most;
   return j;
 }
 
 }  // namespace
 
 std::string not_evaluated_because(const std::string& reason) { return "not evaluated: " + reason; }
+
+RunOrigin run_origin(const RunRecord& run) {
+  RunOrigin o;
+  o.hash = run.hash;
+  o.commit = run.git_commit;
+  const auto config = run.dir / "config.json";
+  std::error_code ec;
+  if (!std::filesystem::exists(config, ec)) return o;
+  try {
+    const json j = json::parse(read_file(config));
+    o.commit = j.value("/build/git_commit"_json_pointer, o.commit);
+    o.dirty = j.value("/build/git_dirty"_json_pointer, false);
+  } catch (const std::exception&) {
+    // An unreadable config leaves the commit unknown; the run's own status says why elsewhere.
+  }
+  return o;
+}
+
+json provenance_of(const std::vector<RunOrigin>& origins) {
+  std::map<std::pair<std::string, bool>, std::set<std::string>> runs_by_build;
+  for (const auto& o : origins) runs_by_build[{o.commit, o.dirty}].insert(o.hash);
+  json builds = json::array();
+  std::set<std::string> commits;
+  int dirty_runs = 0, unknown_runs = 0, total = 0;
+  for (const auto& [build, hashes] : runs_by_build) {
+    const int n = static_cast<int>(hashes.size());
+    builds.push_back({{"commit", build.first.empty() ? json(nullptr) : json(build.first)},
+                      {"dirty", build.second},
+                      {"runs", n}});
+    total += n;
+    if (build.first.empty()) unknown_runs += n;
+    else commits.insert(build.first);
+    if (build.second) dirty_runs += n;
+  }
+  std::vector<std::string> warnings;
+  if (commits.size() > 1)
+    warnings.push_back(cat("the runs were made by ", commits.size(), " different commits (run folders are keyed by "
+                           "spec, not by code version, so finished runs are reused across commits)"));
+  if (dirty_runs > 0)
+    warnings.push_back(cat(dirty_runs, " of ", total, " runs were built from a tree with uncommitted changes, so no "
+                           "commit reproduces them exactly"));
+  if (unknown_runs > 0) warnings.push_back(cat(unknown_runs, " of ", total, " runs record no commit"));
+  return {{"analysis", {{"commit", build::git_commit()}, {"dirty", build::git_dirty()}}},
+          {"runs", total},
+          {"run_builds", builds},
+          {"single_clean_commit", commits.size() <= 1 && dirty_runs == 0 && unknown_runs == 0},
+          {"warnings", warnings}};
+}
 
 SampleSource samples_from_runs(const RunIndex& runs) {
   return [&runs](const std::string& group, const std::string& env, const MetricSpec& m) {
@@ -415,6 +591,7 @@ SampleSource samples_from_runs(const RunIndex& runs) {
         if (!std::isfinite(v)) throw Error("metric is not finite");
         s.seeds.push_back(r->seed);
         s.values.push_back(v);
+        s.origins.push_back(run_origin(*r));
       } catch (const std::exception& e) {
         s.excluded.push_back({{"seed", r->seed}, {"status", "unusable"}, {"message", e.what()}});
       }
@@ -425,6 +602,13 @@ SampleSource samples_from_runs(const RunIndex& runs) {
 
 json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
   std::vector<Evaluated> all;
+  // Every run a sample was drawn from, for the provenance block.
+  std::vector<RunOrigin> origins;
+  const SampleSource recording = [&](const std::string& group, const std::string& env, const MetricSpec& m) {
+    GroupSample s = ctx.samples(group, env, m);
+    origins.insert(origins.end(), s.origins.begin(), s.origins.end());
+    return s;
+  };
   for (const auto& c : ref.claims) {
     Evaluated e;
     e.claim = &c;
@@ -466,7 +650,7 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
         }
       }
     } else {
-      e.rows = rows_of(ref, c, ctx.samples);
+      e.rows = rows_of(ref, c, recording);
       e.decidable = listed;
       if (!listed) {
         e.fixed_verdict = kNotAtBudget;
@@ -512,7 +696,15 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
       r.j["reason"] = r.reason;
     }
     std::string verdict = e.fixed_verdict, reason = e.fixed_reason;
-    if (e.decidable) verdict = aggregate(e.rows, e.claim->require, reason);
+    if (e.decidable) {
+      if (e.claim->kind == ClaimKind::count) {
+        json per_env;
+        verdict = aggregate_count(*e.claim, e.rows, reason, per_env);
+        e.j["envs_outcome"] = std::move(per_env);
+      } else {
+        verdict = aggregate(e.rows, e.claim->require, reason);
+      }
+    }
     e.j["verdict"] = verdict;
     e.j["reason"] = reason;
     e.j["decidable"] = e.decidable;
@@ -532,6 +724,7 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
           {"holm_family_size", family},
           {"commit", build::git_commit()},
           {"dirty", build::git_dirty()},
+          {"provenance", provenance_of(origins)},
           {"summary", summary},
           {"claims", claims}};
 }

@@ -29,12 +29,28 @@ inline constexpr const char* kInconclusive = "inconclusive";
 inline constexpr const char* kNotAtBudget = "not evaluated at this budget";
 std::string not_evaluated_because(const std::string& reason);  // "not evaluated: <reason>"
 
+// Which code made a run: config.json's build block, written by the binary that last started or
+// resumed it. Run hashes leave the code version out on purpose (runs are reused across commits),
+// so this is how claims.json and the report tell which commits their numbers come from.
+struct RunOrigin {
+  std::string hash;
+  std::string commit;  // empty when the run has no readable config.json
+  bool dirty = false;  // built from a tree with uncommitted changes
+};
+
 // The per-seed values of one group on one env, and the runs left out (with why).
 struct GroupSample {
   std::vector<uint64_t> seeds;
   std::vector<double> values;
+  std::vector<RunOrigin> origins;  // aligned with values; may be empty (synthetic samples)
   nlohmann::json excluded = nlohmann::json::array();  // [{seed, status, message}]
 };
+RunOrigin run_origin(const RunRecord& run);  // reads the run's config.json
+// claims.json's "provenance": the analysing build, every (commit, dirty) that made the runs the
+// samples came from with its number of runs (counted once per run folder), and warnings when they
+// come from more than one commit, from a dirty tree, or from no recorded commit.
+nlohmann::json provenance_of(const std::vector<RunOrigin>& origins);
+
 using SampleSource = std::function<GroupSample(const std::string& group, const std::string& env, const MetricSpec&)>;
 SampleSource samples_from_runs(const RunIndex& runs);
 

@@ -124,6 +124,22 @@ double run_metric(const Curve& c, const MetricSpec& m) {
     for (double x : v) ss += (x - mu) * (x - mu);
     return ss / static_cast<double>(v.size() - 1);
   }
+  if (m.metric == "return_jitter") {
+    // The second half of the run, plus the evaluation just before it so that its first change counts.
+    const double half = 0.5 * static_cast<double>(std::max<int64_t>(m.total_steps, static_cast<int64_t>(steps.back())));
+    size_t first = 0;
+    while (first < c.rows() && steps[first] <= half) ++first;
+    if (first > 0) --first;
+    double sum = 0;
+    int changes = 0;
+    for (size_t i = first + 1; i < c.rows(); ++i)
+      if (std::isfinite(ret[i]) && std::isfinite(ret[i - 1])) {
+        sum += std::fabs(ret[i] - ret[i - 1]);
+        ++changes;
+      }
+    if (changes == 0) fail("return_jitter needs two consecutive finite evaluations in the second half of the run");
+    return sum / changes;
+  }
   const std::string prefix = "diagnostic:";
   if (m.metric.rfind(prefix, 0) == 0) {
     const std::string col = m.metric.substr(prefix.size());

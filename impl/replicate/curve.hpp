@@ -21,11 +21,12 @@ Curve parse_curve_csv(const std::string& text, const std::string& source);
 Curve read_curve(const std::filesystem::path& csv);
 
 struct MetricSpec {
-  std::string metric;  // final_return | auc | steps_to_threshold | max_return | mean_q | loss_variance | diagnostic:<col>
+  std::string metric;  // final_return | auc | steps_to_threshold | max_return | mean_q | loss_variance |
+                       // return_jitter | diagnostic:<col>
   int final_k = 5;
   std::optional<double> threshold;
   std::string column;          // mean_q / loss_variance
-  int64_t total_steps = 0;     // censoring value of steps_to_threshold
+  int64_t total_steps = 0;     // the run's planned steps: censoring value of steps_to_threshold, half point of return_jitter
 };
 
 // One number for one run; Error (naming the column or the reason) when the curve cannot give it.

@@ -291,7 +291,8 @@ Budget read_budget(const std::string& name, const toml::table& t, const std::str
   return b;
 }
 
-const std::vector<std::string> kKinds = {"compare", "ranking", "value", "threshold", "analytic", "sensitivity"};
+const std::vector<std::string> kKinds = {"compare",     "ranking",     "value", "threshold",
+                                        "analytic",    "sensitivity", "equivalence", "count"};
 
 ClaimKind parse_kind(TableReader& r) {
   const std::string k = r.string("kind");
@@ -303,7 +304,9 @@ ClaimKind parse_kind(TableReader& r) {
 std::vector<std::string> tests_for(ClaimKind kind) {
   switch (kind) {
     case ClaimKind::compare:
-    case ClaimKind::ranking: return {"welch_one_sided", "mann_whitney"};
+    case ClaimKind::ranking:
+    case ClaimKind::count: return {"welch_one_sided", "mann_whitney"};
+    case ClaimKind::equivalence: return {"tost", "noninferiority"};
     case ClaimKind::value: return {"ci_contains", "equivalence"};
     case ClaimKind::threshold: return {"t_one_sample"};
     case ClaimKind::analytic: return {"check"};
@@ -329,7 +332,8 @@ Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
     // The remaining keys may describe the claim for the reader, but are not needed.
     for (const std::string k : {"budgets", "envs", "metric", "test", "better", "worse", "pairs", "order", "group",
                                 "values", "check", "direction", "require", "op", "bound", "value_label", "stable",
-                                "sensitive"})
+                                "sensitive", "groups", "margin", "margin_rel", "at_least", "at_most", "tolerance",
+                                "tolerance_rel", "threshold", "column", "final_k"})
       if (r.has(k)) r.node(k);
     r.reject_unknown_keys();
     return c;
@@ -342,7 +346,7 @@ Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
     if (!is_known_metric(c.metric))
       r.fail_here("metric", cat("'", c.metric,
                                 "' is not one of final_return, auc, steps_to_threshold, max_return, mean_q, "
-                                "loss_variance, diagnostic:<column>"));
+                                "loss_variance, return_jitter, diagnostic:<column>"));
     if (r.has("final_k")) c.final_k = static_cast<int>(r.positive_integer("final_k"));
     if (c.metric == "steps_to_threshold") {
       if (!r.has("threshold")) r.fail_at(nullptr, "threshold", "missing (required by metric steps_to_threshold)");
@@ -355,6 +359,8 @@ Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
     } else if (r.has("column")) {
       r.fail_here("column", "only metrics mean_q and loss_variance take a column");
     }
+    if (c.kind == ClaimKind::count && r.has("require"))
+      r.fail_here("require", "kind count decides by at_least / at_most, not by require");
     c.require = r.string_or("require", "all");
     if (c.require != "all" && c.require != "any") r.fail_here("require", "must be \"all\" or \"any\"");
   } else {
@@ -365,7 +371,79 @@ Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
   if (std::find(allowed.begin(), allowed.end(), c.test) == allowed.end())
     r.fail_here("test", cat("'", c.test, "' does not fit kind ", to_string(c.kind), "; use one of ", join(allowed)));
 
+  auto read_direction = [&] {
+    const bool lower_default = c.metric == "steps_to_threshold" || c.metric == "loss_variance";
+    c.direction = r.string_or("direction", lower_default ? "lower" : "higher");
+    if (c.direction != "higher" && c.direction != "lower") r.fail_here("direction", "must be \"higher\" or \"lower\"");
+  };
+  auto read_pairs = [&] {
+    const toml::node* n = r.node("pairs");
+    const auto* arr = n->as_array();
+    if (!arr || arr->empty()) r.fail_at(n, "pairs", "must be a non-empty array of [first, second] pairs");
+    for (const auto& p : *arr) {
+      const auto names = p.is_array() ? r.strings_of(&p, "pairs") : std::vector<std::string>{};
+      if (names.size() != 2) r.fail_at(&p, "pairs", "each pair must be [first group, second group]");
+      c.pairs.emplace_back(names[0], names[1]);
+    }
+  };
   switch (c.kind) {
+    case ClaimKind::equivalence: {
+      if (r.has("pairs")) {
+        if (r.has("groups")) r.fail_here("pairs", "give either pairs or groups");
+        read_pairs();
+      } else {
+        const auto members = r.strings("groups");
+        if (members.size() < 2) r.fail_here("groups", "needs at least two groups (every pair is tested)");
+        for (size_t i = 0; i < members.size(); ++i)
+          for (size_t j = i + 1; j < members.size(); ++j) c.pairs.emplace_back(members[i], members[j]);
+      }
+      for (const auto& [a, b] : c.pairs)
+        if (a == b) r.fail_here(r.has("pairs") ? "pairs" : "groups", cat("compares group '", a, "' with itself"));
+      if (r.has("margin") && r.node("margin")->is_table()) {
+        for (const auto& [k, v] : r.table("margin")) {
+          if (!v.is_number() || !(*v.value<double>() > 0))
+            r.fail_at(&v, cat("margin.", k.str()), "must be a positive number");
+          const std::string env(k.str());
+          if (std::find(c.envs.begin(), c.envs.end(), env) == c.envs.end())
+            r.fail_at(&v, cat("margin.", env), "names an env that is not in `envs`");
+          c.margins[env] = *v.value<double>();
+        }
+        for (const auto& env : c.envs)
+          if (!c.margins.count(env)) r.fail_here("margin", cat("has no margin for env ", env, " of `envs`"));
+      } else {
+        c.margin = r.optional_number("margin");
+      }
+      c.margin_rel = r.optional_number("margin_rel");
+      const bool absolute = c.margin || !c.margins.empty();
+      if (absolute && c.margin_rel) r.fail_here("margin_rel", "give either margin or margin_rel");
+      if (!absolute && !c.margin_rel)
+        r.fail_at(nullptr, "margin", "missing (an equivalence claim needs margin or margin_rel)");
+      if ((c.margin && !(*c.margin > 0)) || (c.margin_rel && !(*c.margin_rel > 0)))
+        r.fail_here(c.margin ? "margin" : "margin_rel", "must be positive");
+      read_direction();
+      break;
+    }
+    case ClaimKind::count: {
+      c.better = r.string("better");
+      c.worse = r.string_or_strings("worse");
+      if (c.worse.empty()) r.fail_here("worse", "must name at least one group");
+      for (const auto& w : c.worse) c.pairs.emplace_back(c.better, w);
+      if (r.has("at_least") == r.has("at_most"))
+        r.fail_at(r.has("at_least") ? r.node("at_least") : nullptr, "at_least",
+                  "give exactly one of at_least and at_most");
+      const int n = static_cast<int>(c.envs.size());
+      if (r.has("at_least")) {
+        const int64_t k = r.integer("at_least");
+        if (k < 1 || k > n) r.fail_here("at_least", cat("must lie in 1..", n, " (the number of envs), got ", k));
+        c.at_least = static_cast<int>(k);
+      } else {
+        const int64_t k = r.integer("at_most");
+        if (k < 0 || k >= n) r.fail_here("at_most", cat("must lie in 0..", n - 1, " (fewer than the envs), got ", k));
+        c.at_most = static_cast<int>(k);
+      }
+      read_direction();
+      break;
+    }
     case ClaimKind::compare: {
       if (r.has("pairs")) {
         if (r.has("better") || r.has("worse")) r.fail_here("pairs", "give either pairs or better/worse");
@@ -530,7 +608,7 @@ std::string to_string(ClaimKind kind) { return kKinds.at(static_cast<size_t>(kin
 
 bool is_known_metric(const std::string& metric) {
   static const std::set<std::string> known = {"final_return", "auc", "steps_to_threshold", "max_return", "mean_q",
-                                              "loss_variance"};
+                                              "loss_variance", "return_jitter"};
   if (known.count(metric)) return true;
   return metric.rfind("diagnostic:", 0) == 0 && metric.size() > std::string("diagnostic:").size();
 }
@@ -541,6 +619,13 @@ bool Budget::covers(const std::string& group, const std::string& env) const {
         std::find(b.envs.begin(), b.envs.end(), env) != b.envs.end())
       return true;
   return false;
+}
+
+double Claim::margin_for(const std::string& env) const {
+  if (margin) return *margin;
+  const auto it = margins.find(env);
+  if (it == margins.end()) fail("claim ", id, ": no absolute margin for env ", env);
+  return it->second;
 }
 
 std::vector<std::string> Claim::groups() const {

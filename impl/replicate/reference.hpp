@@ -54,7 +54,7 @@ struct Budget {
   bool covers(const std::string& group, const std::string& env) const;
 };
 
-enum class ClaimKind { compare, ranking, value, threshold, analytic, sensitivity };
+enum class ClaimKind { compare, ranking, value, threshold, analytic, sensitivity, equivalence, count };
 std::string to_string(ClaimKind kind);
 
 struct Claim {
@@ -74,6 +74,14 @@ struct Claim {
   std::vector<std::string> worse;
   std::vector<std::pair<std::string, std::string>> pairs;
   std::string direction;  // higher | lower (resolved default)
+  // equivalence: every pair of `groups` (or the explicit `pairs`), within +-margin (absolute) or
+  // +-margin_rel x |mean of the pair's two group means|; test tost (both sides) or noninferiority
+  // (first not worse than second by more than the margin, in `direction`).
+  std::optional<double> margin, margin_rel;
+  std::map<std::string, double> margins;  // margin given per env (a table); then `margin` is empty
+  double margin_for(const std::string& env) const;  // the absolute margin, when one is given
+  // count: "better beats every one of worse on at least / at most k of the envs"
+  std::optional<int> at_least, at_most;
   // ranking: tiers, best first
   std::vector<std::vector<std::string>> order;
   // value / threshold

@@ -53,6 +53,8 @@ std::string test_name(const std::string& t) {
   if (t == "t_one_sample") return "one-sample t, one-sided";
   if (t == "check") return "analytic check";
   if (t == "bootstrap_range") return "bootstrap of the range difference, one-sided";
+  if (t == "tost") return "equivalence, two one-sided Welch tests (TOST)";
+  if (t == "noninferiority") return "non-inferiority, one-sided Welch test at -margin";
   return t;
 }
 
@@ -82,6 +84,17 @@ std::string measured_cell(const json& row) {
   }
   if (row.contains("better"))
     return format_measurement(row["better"]) + "; " + format_measurement(row["worse"]);
+  if (row.contains("first")) {
+    std::string s = cat(format_measurement(row["first"]), "; ", format_measurement(row["second"]));
+    if (row.contains("margin"))
+      s = row.value("test", "") == "noninferiority" ? cat(s, "; margin -", num(row["margin"].get<double>()), " (one-sided)")
+                                                    : cat(s, "; margin ±", num(row["margin"].get<double>()));
+    if (row.contains("effect") && row["effect"].contains("ci_1m2alpha"))
+      s = cat(s, "; difference ", num(row["effect"]["mean_difference"].get<double>()), ", 90% CI [",
+              num(row["effect"]["ci_1m2alpha"][0].get<double>()), ", ", num(row["effect"]["ci_1m2alpha"][1].get<double>()),
+              "]");
+    return s;
+  }
   if (row.contains("sample")) return format_measurement(row["sample"]);
   return "—";
 }
@@ -106,6 +119,72 @@ std::string says_cell(const json& claim, const json& row, bool first) {
   if (claim.contains("metric")) s = cat(s, " (", claim["metric"].get<std::string>(), ")");
   if (first) s = cat("\"", claim.value("says", ""), "\" (", claim.value("where", ""), "): ", s);
   return s;
+}
+
+std::string short_commit(const json& commit) {
+  if (!commit.is_string()) return "unknown";
+  const std::string c = commit.get<std::string>();
+  return c.substr(0, std::min<size_t>(c.size(), 12));
+}
+
+std::string build_text(const json& commit, bool dirty) {
+  return cat("`", short_commit(commit), "`", dirty ? " (dirty: uncommitted changes)" : "");
+}
+
+// Which code made the runs, analysed them and wrote this page. A run's hash leaves the code version
+// out (finished runs are reused across commits), so the page says when its numbers mix builds.
+std::string provenance_section(const json& claims, const ReportInputs& in) {
+  std::ostringstream md;
+  md << "## Provenance\n\n";
+  const json p = claims.value("provenance", json());
+  const json analysis =
+      p.is_object() ? p.value("analysis", json::object()) : json{{"commit", claims.value("commit", "")}, {"dirty", claims.value("dirty", false)}};
+  const std::string analysed = analysis.value("commit", "");
+  std::vector<std::string> warnings;
+  md << "| what | commit | runs |\n|---|---|---|\n";
+  std::set<std::string> run_commits;
+  if (p.is_object()) {
+    for (const auto& b : p.value("run_builds", json::array())) {
+      md << "| runs | " << build_text(b["commit"], b.value("dirty", false)) << " | " << b.value("runs", 0) << " |\n";
+      if (b["commit"].is_string()) run_commits.insert(b["commit"].get<std::string>());
+    }
+    for (const auto& w : p.value("warnings", json::array())) warnings.push_back(w.get<std::string>());
+  } else {
+    warnings.push_back("claims.json has no provenance block (written by an older rlrepro); the runs' commits are unknown");
+  }
+  md << "| analysis (`rlrepro analyze`) | " << build_text(analysis.value("commit", json()), analysis.value("dirty", false))
+     << " | |\n";
+  md << "| this report (`rlrepro report`) | " << build_text(json(in.report_commit), in.report_dirty) << " | |\n\n";
+  if (run_commits.size() == 1 && *run_commits.begin() != analysed)
+    warnings.push_back("the runs were made by another commit than the one that analysed them");
+  if (analysis.value("dirty", false)) warnings.push_back("the analysis ran on a build with uncommitted changes");
+  if (in.report_dirty) warnings.push_back("this report was written by a build with uncommitted changes");
+  if (!analysed.empty() && in.report_commit != analysed)
+    warnings.push_back("this report was written by another commit than the one that analysed the runs");
+  if (!warnings.empty()) {
+    md << "> **Warning — mixed or uncommitted code.** ";
+    for (size_t i = 0; i < warnings.size(); ++i) md << (i ? "; " : "") << warnings[i];
+    md << ". Run folders are keyed by their spec, not by the code version, so finished runs are reused "
+          "across commits; to get numbers from one clean commit, delete `runs/"
+       << claims.value("paper", "") << "/` and rerun at that commit.\n\n";
+  } else if (run_commits.empty()) {
+    md << "No run was read (nothing measured at this budget yet).\n\n";
+  } else {
+    md << "Every run, the analysis and this report come from the one clean commit above.\n\n";
+  }
+  return md.str();
+}
+
+// One index cell: the builds behind a results file's runs, with a warning mark when mixed or dirty.
+std::string runs_made_by(const json& claims) {
+  const json p = claims.value("provenance", json());
+  if (!p.is_object()) return "unknown";
+  std::vector<std::string> builds;
+  for (const auto& b : p.value("run_builds", json::array()))
+    builds.push_back(cat("`", short_commit(b["commit"]), "`", b.value("dirty", false) ? " dirty" : "", " (",
+                         b.value("runs", 0), ")"));
+  if (builds.empty()) return "no runs";
+  return cat(p.value("single_clean_commit", false) ? "" : "**mixed or dirty:** ", join(builds, ", "));
 }
 
 }  // namespace
@@ -142,6 +221,8 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
      << "/claims.json`, analysed at commit `" << c.value("commit", "?") << "`"
      << (c.value("dirty", false) ? " (uncommitted changes)" : "") << ". Every number below was measured at this budget;"
      << " the paper's text is `" << ref.seed_file << "`.\n\n";
+
+  md << provenance_section(c, in);
 
   // Verdict summary.
   md << "## Verdicts\n\n";
@@ -255,16 +336,7 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
     md << "; the last `rlrepro replicate` took " << format_duration(in.execution.value("wall_s", 0.0)) << " with --jobs "
        << in.execution.value("jobs", 1) << " on " << in.execution.value("host", std::string("?"));
   md << ".";
-  if (!commits.empty()) {
-    std::vector<std::string> cs(commits.begin(), commits.end());
-    md << " Runs were made by commit(s) " << join(cs) << ".";
-    // Run folders are keyed by spec, not by commit: say when the code that ran them is not the
-    // code that analysed them.
-    const std::string analysed = c.value("commit", "");
-    if (cs.size() > 1 || (cs.size() == 1 && cs[0] != analysed))
-      md << " **Some runs come from a commit other than the analysing one (" << analysed
-         << "); delete `runs/" << ref.id << "/` to rerun them with this code.**";
-  }
+  if (!commits.empty()) md << " Which commits made them: see Provenance above.";
   md << "\n";
   const json missing_algos = in.runs.is_object() ? in.runs.value("missing_algos", json::array()) : json::array();
   if (!missing_algos.empty()) {
@@ -323,7 +395,7 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
       std::string ours = "not run at this budget";
       for (const auto& cl : c["claims"])
         for (const auto& row : cl["rows"])
-          for (const char* side : {"better", "worse", "sample"})
+          for (const char* side : {"better", "worse", "sample", "first", "second"})
             if (row.contains(side) && row[side].value("env", "") == x.env &&
                 (row[side].value("group", "") == x.algo || row[side].value("algo", "") == x.algo) &&
                 cl.value("metric", "") == "final_return")
@@ -349,14 +421,15 @@ std::string render_index(const std::vector<IndexEntry>& entries) {
   std::ostringstream md;
   md << "# Reports\n\nGenerated by `rlrepro report` from the results found in `results/`; one row per paper and "
         "budget. Each report says which budget and commit produced it.\n\n"
-        "| paper | budget | reproduced | not reproduced | inconclusive | not evaluated | commit | report |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "| paper | budget | reproduced | not reproduced | inconclusive | not evaluated | commit | runs made by | report |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : entries) {
     const json& c = e.claims;
     const json s = c.value("summary", json::object());
     md << "| " << c.value("paper", "") << " | " << c.value("budget", "") << " | " << s.value("reproduced", 0) << " | "
        << s.value("not reproduced", 0) << " | " << s.value("inconclusive", 0) << " | " << s.value("not evaluated", 0)
-       << " | `" << c.value("commit", "") << "` | [" << e.report_link << "](" << e.report_link << ") |\n";
+       << " | `" << c.value("commit", "") << "` | " << runs_made_by(c) << " | [" << e.report_link << "](" << e.report_link
+       << ") |\n";
   }
   return md.str();
 }

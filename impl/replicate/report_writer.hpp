@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/build_info.hpp"
 #include "replicate/reference.hpp"
 
 namespace rlrepro::replicate {
@@ -24,6 +25,10 @@ struct ReportInputs {
   std::string figures_note;  // why figures are missing, when they are
   // Per budget of the file: a one-line cost estimate for the reproduce section.
   std::vector<std::pair<std::string, std::string>> budget_costs;
+  // The build that writes the report (by default this binary's), stated beside the analysing
+  // build and the builds that made the runs.
+  std::string report_commit = build::git_commit();
+  bool report_dirty = build::git_dirty();
 };
 
 std::string render_report(const Reference& ref, const ReportInputs& in);

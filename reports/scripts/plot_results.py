@@ -32,7 +32,7 @@ FAMILY_COLOURS = [
     ("random", "#7f7f7f"),
 ]
 LINESTYLES = ["-", "--", ":", "-."]
-RETURN_METRICS = {"final_return", "auc", "max_return", "steps_to_threshold"}
+RETURN_METRICS = {"final_return", "auc", "max_return", "steps_to_threshold", "return_jitter"}
 
 
 def colour_of(group):
@@ -124,7 +124,7 @@ def samples_of_claim(claim):
     """{(group, env): sample json} from a claim's rows."""
     out = {}
     for row in claim.get("rows", []):
-        for key in ("better", "worse", "sample"):
+        for key in ("better", "worse", "sample", "first", "second"):
             if key in row:
                 s = row[key]
                 out[(s["group"], s["env"])] = s

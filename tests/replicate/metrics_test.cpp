@@ -63,3 +63,17 @@ TEST(Metrics, MaxReturnAndDiagnostics) {
   EXPECT_DOUBLE_EQ(metric("diagnostic:q_mean", 2), 8.0);
   EXPECT_THROW(metric("diagnostic:alpha", 2), rlrepro::Error);
 }
+
+TEST(Metrics, ReturnJitterIsTheMeanAbsoluteChangeOverTheSecondHalf) {
+  // Half of 300 steps is 150: the evaluations at 200 and 300 and the one before them (100), so the
+  // changes 20 -> 50 -> 40, by hand (|30| + |-10|) / 2 = 20; the first half's -10 -> 20 is left out.
+  EXPECT_DOUBLE_EQ(metric("return_jitter"), 20.0);
+  const char* flat = "env_step,eval_return_mean\n0,5\n100,5\n";
+  rp::MetricSpec m;
+  m.metric = "return_jitter";
+  m.total_steps = 100;
+  EXPECT_DOUBLE_EQ(rp::run_metric(rp::parse_curve_csv(flat, "flat.csv"), m), 0.0);
+  const char* single = "env_step,eval_return_mean\n0,5\n";
+  m.total_steps = 0;
+  EXPECT_THROW(rp::run_metric(rp::parse_curve_csv(single, "one.csv"), m), rlrepro::Error);
+}

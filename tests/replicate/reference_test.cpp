@@ -299,6 +299,8 @@ TEST(Reference, SchemaExampleParses) {
   const size_t end = doc.find("```", start + 8);
   ASSERT_NE(end, std::string::npos);
   const rp::Reference r = rp::parse_reference(doc.substr(start + 8, end - start - 8), "SCHEMA.md example", "example");
-  EXPECT_EQ(r.claims.size(), 3u);
+  EXPECT_EQ(r.claims.size(), 5u);
+  EXPECT_EQ(r.claims[1].kind, rp::ClaimKind::equivalence);
+  EXPECT_EQ(r.claims[2].kind, rp::ClaimKind::count);
   EXPECT_EQ(r.budgets.size(), 2u);
 }

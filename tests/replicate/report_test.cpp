@@ -128,18 +128,84 @@ TEST(ReportWriter, FormatsMeasurements) {
 TEST(ReportWriter, IndexListsEveryPaperAndBudget) {
   rp::IndexEntry e{synthetic_claims(), "demo.md"};
   const std::string md = rp::render_index({e});
-  EXPECT_NE(md.find("| demo | short | 1 | 0 | 0 | 1 | `abc123` | [demo.md](demo.md) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| demo | short | 1 | 0 | 0 | 1 | `abc123` | unknown | [demo.md](demo.md) |"), std::string::npos) << md;
+  e.claims["provenance"] = {{"run_builds", {{{"commit", "abc123"}, {"dirty", false}, {"runs", 4}},
+                                            {{"commit", "def456"}, {"dirty", true}, {"runs", 1}}}},
+                            {"single_clean_commit", false}};
+  EXPECT_NE(rp::render_index({e}).find("| **mixed or dirty:** `abc123` (4), `def456` dirty (1) |"), std::string::npos)
+      << rp::render_index({e});
 }
 
-TEST(ReportWriter, FlagsRunsFromAnotherCommit) {
+json provenance(json run_builds, const std::string& analysis_commit = "abc123", bool analysis_dirty = false) {
+  return {{"analysis", {{"commit", analysis_commit}, {"dirty", analysis_dirty}}}, {"run_builds", run_builds},
+          {"warnings", json::array()}};
+}
+
+TEST(ReportWriter, ProvenanceTableWithoutWarningForOneCleanCommit) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();  // analysed at abc123
-  in.runs = {{"runs", json::array({{{"group", "sac"}, {"env", "Hopper-v4"}, {"seed", 0}, {"status", "complete"},
-                                    {"hash", "h0"}, {"git_commit", "old999"}, {"wall_s", 1.0}}})}};
+  in.claims = synthetic_claims();
+  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}}));
+  in.report_commit = "abc123";
+  in.report_dirty = false;
   const std::string md = rp::render_report(ref, in);
-  EXPECT_NE(md.find("commit(s) old999"), std::string::npos) << md;
-  EXPECT_NE(md.find("Some runs come from a commit other than the analysing one (abc123)"), std::string::npos) << md;
-  in.runs["runs"][0]["git_commit"] = "abc123";
-  EXPECT_EQ(rp::render_report(ref, in).find("Some runs come from"), std::string::npos);
+  EXPECT_NE(md.find("## Provenance"), std::string::npos) << md;
+  EXPECT_NE(md.find("| runs | `abc123` | 5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| this report (`rlrepro report`) | `abc123` | |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Warning"), std::string::npos) << md;
+}
+
+TEST(ReportWriter, WarnsWhenRunsComeFromSeveralCommitsOrADirtyTree) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();
+  in.report_commit = "abc123";
+  in.report_dirty = false;
+  // Two commits, one of them dirty; the warnings the analysis wrote are shown verbatim.
+  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 3}},
+                                                    {{"commit", "old999"}, {"dirty", true}, {"runs", 2}}}));
+  in.claims["provenance"]["warnings"] = {"the runs were made by 2 different commits"};
+  std::string md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("| runs | `old999` (dirty: uncommitted changes) | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("> **Warning — mixed or uncommitted code.** the runs were made by 2 different commits"),
+            std::string::npos)
+      << md;
+  // One commit other than the analysing one: the writer adds its own warning.
+  in.claims["provenance"] = provenance(json::array({{{"commit", "old999"}, {"dirty", false}, {"runs", 5}}}));
+  md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("the runs were made by another commit than the one that analysed them"), std::string::npos) << md;
+  // The report written by a dirty build, or by another commit than the analysis.
+  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}}));
+  in.report_dirty = true;
+  EXPECT_NE(rp::render_report(ref, in).find("this report was written by a build with uncommitted changes"),
+            std::string::npos);
+  in.report_dirty = false;
+  in.report_commit = "fff000";
+  EXPECT_NE(rp::render_report(ref, in).find("another commit than the one that analysed the runs"), std::string::npos);
+  // A results file from before provenance existed says so instead of staying silent.
+  in.claims.erase("provenance");
+  EXPECT_NE(rp::render_report(ref, in).find("no provenance block"), std::string::npos);
+}
+
+TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();
+  json& row = in.claims["claims"][0]["rows"][0];
+  row["first"] = row["better"];
+  row["second"] = row["worse"];
+  row.erase("better");
+  row.erase("worse");
+  row["test"] = "tost";
+  row["margin"] = 150.0;
+  row["effect"] = {{"mean_difference", 1095.0}, {"ci_1m2alpha", {900.0, 1290.0}}};
+  std::string md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("sac 2100.0 ± 248.4 (3); td3 1005.0 ± 63.5 (2), 1 run(s) left out; margin ±150.0; difference "
+                    "1095.0, 90% CI [900.0, 1290.0]"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("equivalence, two one-sided Welch tests (TOST), p = 0.0024"), std::string::npos) << md;
+  row["test"] = "noninferiority";
+  md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("margin -150.0 (one-sided)"), std::string::npos) << md;
 }

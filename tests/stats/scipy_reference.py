@@ -58,6 +58,26 @@ def welch(case):
             "ci_high": finite_or_none(hi), "cohens_d": diff / pooled}
 
 
+def tost(case):
+    """Two one-sided Welch tests, each one SciPy's ttest_ind on x shifted by a bound of the region:
+    mean(x - c) - mean(y) = d - c with the same variances, so its t is (d - c) / se."""
+    x, y = np.asarray(case["x"], float), np.asarray(case["y"], float)
+    low, high = case["low"], case["high"]
+
+    def p(shift, alternative):
+        return float(stats.ttest_ind(x - shift, y, equal_var=False, alternative=alternative).pvalue)
+
+    above_low, below_high = p(low, "greater"), p(high, "less")
+    conf = case["confidence"]
+    vx, vy = x.var(ddof=1) / len(x), y.var(ddof=1) / len(y)
+    df = (vx + vy) ** 2 / (vx ** 2 / (len(x) - 1) + vy ** 2 / (len(y) - 1))
+    q = t_upper_quantile((1 - conf) / 2, df)
+    diff, se = x.mean() - y.mean(), math.sqrt(vx + vy)
+    return {"p_above_low": above_low, "p_below_high": below_high, "p": max(above_low, below_high),
+            "p_below_low": p(low, "less"), "p_above_high": p(high, "greater"),
+            "ci_low": diff - q * se, "ci_high": diff + q * se}
+
+
 def mwu(case):
     res = stats.mannwhitneyu(case["x"], case["y"], use_continuity=case.get("continuity", True),
                              alternative=case["alternative"], method=case["method"])
@@ -161,7 +181,7 @@ def descriptive(case):
             "quantiles": [float(np.percentile(x, 100.0 * q)) for q in case.get("levels", [])]}
 
 
-HANDLERS = {"welch": welch, "mwu": mwu, "bootstrap": bootstrap, "stratified": stratified, "poi": poi,
+HANDLERS = {"welch": welch, "tost": tost, "mwu": mwu, "bootstrap": bootstrap, "stratified": stratified, "poi": poi,
             "holm": holm, "power": power, "descriptive": descriptive}
 
 
