@@ -29,8 +29,9 @@ TanhGaussian<T>::TanhGaussian(const Vector<T>& low, const Vector<T>& high) {
 }
 
 template <typename T>
-void TanhGaussian<T>::sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> action,
-                             RowOut<T> logp) const {
+template <typename KeepTanh>
+void TanhGaussian<T>::sample_impl(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> action,
+                                  RowOut<T> logp, KeepTanh keep_tanh) const {
   const char* call = "TanhGaussian::sample";
   const Eigen::Index d = dim(), B = mean.cols();
   require_shape(call, "mean", mean, d, B);
@@ -45,11 +46,27 @@ void TanhGaussian<T>::sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_ta
     for (Eigen::Index i = 0; i < d; ++i) {
       const T u = mean(i, b) + std::exp(log_std(i, s)) * eps(i, b);
       pre_tanh(i, b) = u;
-      action(i, b) = offset_(i) + scale_(i) * std::tanh(u);
+      const T t = std::tanh(u);
+      keep_tanh(i, b, t);
+      action(i, b) = offset_(i) + scale_(i) * t;
       sum += T(-0.5) * eps(i, b) * eps(i, b) - log_std(i, s) - log_one_minus_tanh_squared(u);
     }
     logp(b) = sum - T(d) * half_log_two_pi<T> - log_scale_sum_;
   }
+}
+
+template <typename T>
+void TanhGaussian<T>::sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> action,
+                             RowOut<T> logp) const {
+  sample_impl(mean, log_std, eps, pre_tanh, action, logp, [](Eigen::Index, Eigen::Index, T) {});
+}
+
+template <typename T>
+void TanhGaussian<T>::sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> tanh_u, Out<T> action,
+                             RowOut<T> logp) const {
+  require_shape("TanhGaussian::sample", "tanh_u", tanh_u, dim(), mean.cols());
+  sample_impl(mean, log_std, eps, pre_tanh, action, logp,
+              [&tanh_u](Eigen::Index i, Eigen::Index b, T t) { tanh_u(i, b) = t; });
 }
 
 template <typename T>
@@ -104,13 +121,14 @@ void TanhGaussian<T>::log_prob_pre_tanh_backward(In<T> mean, In<T> log_std, In<T
 }
 
 template <typename T>
-void TanhGaussian<T>::sample_backward(In<T> log_std, In<T> eps, In<T> pre_tanh, In<T> dL_daction,
-                                      RowIn<T> dL_dlogp, Out<T> dmean, Out<T> dlog_std) const {
-  const char* call = "TanhGaussian::sample_backward";
+template <typename TanhOf>
+void TanhGaussian<T>::sample_backward_impl(const char* call, const char* u_or_t_name, In<T> log_std, In<T> eps,
+                                           In<T> u_or_t, In<T> dL_daction, RowIn<T> dL_dlogp, Out<T> dmean,
+                                           Out<T> dlog_std, TanhOf tanh_of) const {
   const Eigen::Index d = dim(), B = eps.cols();
   require_shape(call, "eps", eps, d, B);
   const bool shared = require_log_std(call, "log_std", log_std, d, B);
-  require_shape(call, "pre_tanh", pre_tanh, d, B);
+  require_shape(call, u_or_t_name, u_or_t, d, B);
   require_shape(call, "dL_daction", dL_daction, d, B);
   require_shape(call, "dL_dlogp", dL_dlogp, 1, B);
   require_shape(call, "dmean", dmean, d, B);
@@ -119,7 +137,7 @@ void TanhGaussian<T>::sample_backward(In<T> log_std, In<T> eps, In<T> pre_tanh, 
   for (Eigen::Index b = 0; b < B; ++b) {
     const Eigen::Index s = shared ? 0 : b;
     for (Eigen::Index i = 0; i < d; ++i) {
-      const T t = std::tanh(pre_tanh(i, b));
+      const T t = tanh_of(u_or_t(i, b));
       const T du = dL_daction(i, b) * scale_(i) * (T(1) - t * t) + dL_dlogp(b) * T(2) * t;
       dmean(i, b) = du;
       const T g = du * std::exp(log_std(i, s)) * eps(i, b) - dL_dlogp(b);
@@ -129,6 +147,20 @@ void TanhGaussian<T>::sample_backward(In<T> log_std, In<T> eps, In<T> pre_tanh, 
         dlog_std(i, b) = g;
     }
   }
+}
+
+template <typename T>
+void TanhGaussian<T>::sample_backward(In<T> log_std, In<T> eps, In<T> pre_tanh, In<T> dL_daction,
+                                      RowIn<T> dL_dlogp, Out<T> dmean, Out<T> dlog_std) const {
+  sample_backward_impl("TanhGaussian::sample_backward", "pre_tanh", log_std, eps, pre_tanh, dL_daction, dL_dlogp, dmean,
+                       dlog_std, [](T u) { return std::tanh(u); });
+}
+
+template <typename T>
+void TanhGaussian<T>::sample_backward_from_tanh(In<T> log_std, In<T> eps, In<T> tanh_u, In<T> dL_daction,
+                                                RowIn<T> dL_dlogp, Out<T> dmean, Out<T> dlog_std) const {
+  sample_backward_impl("TanhGaussian::sample_backward_from_tanh", "tanh_u", log_std, eps, tanh_u, dL_daction,
+                       dL_dlogp, dmean, dlog_std, [](T t) { return t; });
 }
 
 template <typename T>

@@ -25,6 +25,9 @@ class TanhGaussian {
 
   // Reparameterised sample: writes the pre-tanh u, the action a and log p(a) (from u, exactly).
   void sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> action, RowOut<T> logp) const;
+  // Same, and keeps t = tanh(u) for sample_backward_from_tanh, which then computes no tanh again.
+  void sample(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> tanh_u, Out<T> action,
+              RowOut<T> logp) const;
   // Draws eps from rng (fill_standard_normal's order) and keeps it for sample_backward.
   void sample(In<T> mean, In<T> log_std, Rng& rng, Out<T> eps, Out<T> pre_tanh, Out<T> action,
               RowOut<T> logp) const;
@@ -46,11 +49,21 @@ class TanhGaussian {
   //   dL/dmean = dL/da scale (1 - t^2) + dL/dlogp 2 t,  dL/dlog_std = dL/dmean sigma eps - dL/dlogp.
   void sample_backward(In<T> log_std, In<T> eps, In<T> pre_tanh, In<T> dL_daction, RowIn<T> dL_dlogp,
                        Out<T> dmean, Out<T> dlog_std) const;
+  // The same gradient from the t = tanh(u) that sample() kept: the same bits, one tanh less per entry.
+  void sample_backward_from_tanh(In<T> log_std, In<T> eps, In<T> tanh_u, In<T> dL_daction, RowIn<T> dL_dlogp,
+                                 Out<T> dmean, Out<T> dlog_std) const;
 
   // The deterministic (evaluation) action offset + scale tanh(mean).
   void deterministic_action(In<T> mean, Out<T> action) const;
 
  private:
+  template <typename KeepTanh>
+  void sample_impl(In<T> mean, In<T> log_std, In<T> eps, Out<T> pre_tanh, Out<T> action, RowOut<T> logp,
+                   KeepTanh keep_tanh) const;
+  template <typename TanhOf>
+  void sample_backward_impl(const char* call, const char* u_or_t_name, In<T> log_std, In<T> eps, In<T> u_or_t,
+                            In<T> dL_daction, RowIn<T> dL_dlogp, Out<T> dmean, Out<T> dlog_std, TanhOf tanh_of) const;
+
   Vector<T> scale_, offset_;
   T log_scale_sum_;
 };

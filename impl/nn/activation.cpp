@@ -23,7 +23,14 @@ Activation parse_activation(const std::string& name) {
 template <typename T> void activation_forward(Activation a, MatRef<T> y) {
   switch (a) {
     case Activation::Identity: return;
-    case Activation::ReLU: y = y.cwiseMax(T(0)); return;
+    case Activation::ReLU:
+      // Column by column over raw pointers: Eigen's strided-block loop spends more on per-column
+      // alignment bookkeeping than on the maxima of a 64-row column.
+      for (Eigen::Index c = 0; c < y.cols(); ++c) {
+        T* col = y.col(c).data();
+        for (Eigen::Index r = 0; r < y.rows(); ++r) col[r] = relu(col[r]);
+      }
+      return;
     case Activation::Tanh: y = y.array().tanh(); return;
   }
 }
@@ -35,7 +42,14 @@ void activation_backward(Activation a, const ConstMatRef<T>& y, const ConstMatRe
       if (dx.data() != dy.data()) dx = dy;
       return;
     // At x = 0 the subgradient 0 is used, as PyTorch does.
-    case Activation::ReLU: dx = (y.array() > T(0)).select(dy, T(0)); return;
+    case Activation::ReLU:
+      for (Eigen::Index c = 0; c < dx.cols(); ++c) {
+        const T* yc = y.col(c).data();
+        const T* dyc = dy.col(c).data();
+        T* dxc = dx.col(c).data();
+        for (Eigen::Index r = 0; r < dx.rows(); ++r) dxc[r] = yc[r] > T(0) ? dyc[r] : T(0);
+      }
+      return;
     case Activation::Tanh: dx = dy.array() * (T(1) - y.array().square()); return;
   }
 }

@@ -174,7 +174,14 @@ Eigen::Block<Mat<T>> Sequential<T>::forward(const ConstMatRef<T>& x, Workspace& 
     fail("Sequential::forward: workspace was made for a different network (", ws.output_of.size(), " layers, this one has ",
          layers_.size(), ")");
   ws.batch = int(batch);
-  ws.input.leftCols(batch) = x;
+  // A caller may have written its input straight into ws.input (QCritic's concatenation does);
+  // otherwise one memcpy when x is contiguous, as it usually is.
+  if (x.data() != ws.input.data()) {
+    if (x.outerStride() == x.rows())
+      std::copy_n(x.data(), x.rows() * batch, ws.input.data());
+    else
+      ws.input.leftCols(batch) = x;
+  }
   Mat<T>* src = &ws.input;
   int src_rows = input_dim_;
   for (size_t i = 0; i < layers_.size(); ++i) {
@@ -182,7 +189,16 @@ Eigen::Block<Mat<T>> Sequential<T>::forward(const ConstMatRef<T>& x, Workspace& 
     auto in = src->topLeftCorner(src_rows, batch);
     auto out = dst->topLeftCorner(dims_[i], batch);
     if (auto* l = std::get_if<Linear<T>>(&layers_[i])) {
-      l->forward(in, out);
+      // A ReLU working in place on this layer's output is applied in the same pass as the bias.
+      const bool relu_follows = i + 1 < layers_.size() && ws.output_of[i + 1] == ws.output_of[i] &&
+                                std::holds_alternative<Activation>(layers_[i + 1]) &&
+                                std::get<Activation>(layers_[i + 1]) == Activation::ReLU;
+      if (relu_follows) {
+        l->forward_relu(in, out);
+        ++i;
+      } else {
+        l->forward(in, out);
+      }
     } else if (auto* c = std::get_if<Conv2d<T>>(&layers_[i])) {
       c->forward(in, out, ws.conv[i]);
     } else {

@@ -1,7 +1,6 @@
 #include "replay/replay_buffer.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 #include "core/error.hpp"
 
@@ -56,7 +55,16 @@ size_t ReplayBuffer::add(const Eigen::Ref<const Eigen::VectorXd>& obs, const Eig
   return slot;
 }
 
-void ReplayBuffer::gather(std::span<const size_t> slots, ReplayBatch& out) const {
+// A slot's vectors are a few floats each (3 and 1 for Pendulum); gather() is compiled without GCC's
+// loop-to-memcpy rewrite, since a memcpy call per vector costs more than copying them in place.
+namespace {
+[[gnu::always_inline]] inline void copy_floats(const float* src, int n, float* dst) {
+  for (int i = 0; i < n; ++i) dst[i] = src[i];
+}
+}  // namespace
+
+__attribute__((optimize("no-tree-loop-distribute-patterns"))) void ReplayBuffer::gather(std::span<const size_t> slots,
+                                                                                         ReplayBatch& out) const {
   const int batch = static_cast<int>(slots.size());
   if (batch <= 0 || batch > out.max_batch())
     fail("ReplayBuffer: batch of ", batch, " outside the batch matrices' 1..", out.max_batch());
@@ -66,9 +74,9 @@ void ReplayBuffer::gather(std::span<const size_t> slots, ReplayBatch& out) const
   for (int b = 0; b < batch; ++b) {
     const size_t s = slots[b];
     if (s >= size_) fail("ReplayBuffer: slot ", s, " is not filled (size ", size_, ")");
-    std::memcpy(out.obs.col(b).data(), obs_.get() + s * obs_dim_, sizeof(float) * obs_dim_);
-    std::memcpy(out.next_obs.col(b).data(), next_obs_.get() + s * obs_dim_, sizeof(float) * obs_dim_);
-    std::memcpy(out.action.col(b).data(), act_.get() + s * action_dim_, sizeof(float) * action_dim_);
+    copy_floats(obs_.get() + s * obs_dim_, obs_dim_, out.obs.col(b).data());
+    copy_floats(next_obs_.get() + s * obs_dim_, obs_dim_, out.next_obs.col(b).data());
+    copy_floats(act_.get() + s * action_dim_, action_dim_, out.action.col(b).data());
     out.reward(b) = rew_[s];
     out.terminated(b) = term_[s] ? 1.0f : 0.0f;
     if (&out.indices[0] + b != &slots[b]) out.indices[b] = s;

@@ -6,6 +6,7 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "dist/special.hpp"
@@ -198,6 +199,38 @@ TEST(TanhGaussian, ReparameterisedGradientsMatchFiniteDifferences) {
     expect_gradient(dmean, numerical_gradient(mean, logp_only), "d logp / d mean along the path");
     expect_gradient(dlog_std, numerical_gradient(log_std, logp_only), "d logp / d log_std along the path");
   }
+}
+
+TEST(TanhGaussian, KeptTanhGivesTheSameBits) {
+  // sample() with tanh_u and sample_backward_from_tanh exist to save the backward pass its tanh; the
+  // reference is the plain pair sample / sample_backward, which must agree to the last bit (the
+  // learners' curves are compared bit for bit), and tanh_u must be std::tanh(u) itself.
+  Eigen::VectorXf low(3), high(3);
+  low << -1, -2, 0;
+  high << 1, 1, 5;
+  for (bool unit_box : {true, false})
+    for (bool shared : {false, true}) {
+      const TanhGaussian<float> g = unit_box ? TanhGaussian<float>(3) : TanhGaussian<float>(low, high);
+      Rng rng(9);
+      const Eigen::MatrixXf mean = testing::uniform_matrix(rng, 3, 7, -3, 3).cast<float>();
+      const Eigen::MatrixXf log_std = testing::uniform_matrix(rng, 3, shared ? 1 : 7, -2, 1).cast<float>();
+      const Eigen::MatrixXf eps = testing::normal_matrix(rng, 3, 7).cast<float>();
+      const Eigen::MatrixXf c = testing::uniform_matrix(rng, 3, 7, -1, 1).cast<float>();
+      const RowVector<float> w = testing::uniform_matrix(rng, 1, 7, -1, 1).cast<float>();
+      Eigen::MatrixXf u(3, 7), a(3, 7), u2(3, 7), a2(3, 7), t(3, 7);
+      RowVector<float> logp(7), logp2(7);
+      g.sample(mean, log_std, eps, u, a, logp);
+      g.sample(mean, log_std, eps, u2, t, a2, logp2);
+      EXPECT_EQ(std::memcmp(u.data(), u2.data(), sizeof(float) * 21), 0);
+      EXPECT_EQ(std::memcmp(a.data(), a2.data(), sizeof(float) * 21), 0);
+      EXPECT_EQ(std::memcmp(logp.data(), logp2.data(), sizeof(float) * 7), 0);
+      for (Eigen::Index i = 0; i < 21; ++i) EXPECT_EQ(t.data()[i], std::tanh(u.data()[i])) << i;
+      Eigen::MatrixXf dmean(3, 7), dlog_std(3, log_std.cols()), dmean2(3, 7), dlog_std2(3, log_std.cols());
+      g.sample_backward(log_std, eps, u, c, w, dmean, dlog_std);
+      g.sample_backward_from_tanh(log_std, eps, t, c, w, dmean2, dlog_std2);
+      EXPECT_EQ(std::memcmp(dmean.data(), dmean2.data(), sizeof(float) * 21), 0);
+      EXPECT_EQ(std::memcmp(dlog_std.data(), dlog_std2.data(), sizeof(float) * dlog_std.size()), 0);
+    }
 }
 
 TEST(TanhGaussian, PreTanhLikelihoodRatioGradientMatchesFiniteDifferences) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "nn/assign_product.hpp"
 
 namespace rlrepro::algos {
 
@@ -27,11 +28,11 @@ void input_gradient(const nn::Sequential<T>& net, typename nn::Sequential<T>::Wo
     if (const auto* l = std::get_if<nn::Linear<T>>(&layer)) {
       const int in_rows = l->in_features();
       if (i == 0) {
-        dx.noalias() = l->weight.rightCols(dx_rows).transpose() * g;
+        nn::assign_product<T>(dx, l->weight.rightCols(dx_rows).transpose(), g);
         return;
       }
       const int target = current == 0 ? 1 : 0;  // a GEMM may not write its own operand
-      buffers[target]->topLeftCorner(in_rows, batch).noalias() = l->weight.transpose() * g;
+      nn::assign_product<T>(buffers[target]->topLeftCorner(in_rows, batch), l->weight.transpose(), g);
       current = target;
       rows = in_rows;
     } else if (const auto* a = std::get_if<nn::Activation>(&layer)) {

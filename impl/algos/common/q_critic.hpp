@@ -1,8 +1,8 @@
 #pragma once
 // A Q-function on concat(obs, action) -> 1, the critic of SAC, TD3, DDPG, SPAC and EAC. The network
-// is shared by any number of passes; each Pass owns the concatenated input and a workspace, so the
-// same critic can be evaluated on (s, a) from replay and on (s, pi(s)) for the actor without one
-// overwriting the other.
+// is shared by any number of passes; each Pass owns a workspace (whose input buffer holds the
+// concatenation [obs; action]), so the same critic can be evaluated on (s, a) from replay and on
+// (s, pi(s)) for the actor without one overwriting the other.
 //
 // Two backward routes: backward_params (the critic's own TD loss: accumulates dL/dtheta) and
 // action_gradient (the actor's loss through the critic: dL/d(action) only, the critic's gradient
@@ -19,8 +19,7 @@ template <typename T>
 class QCritic {
  public:
   struct Pass {
-    typename nn::Sequential<T>::Workspace ws;
-    nn::Mat<T> input;     // (obs_dim + action_dim) x max_batch
+    typename nn::Sequential<T>::Workspace ws;  // ws.input: [obs; action], (obs_dim + action_dim) x max_batch
     int batch = 0;
   };
 

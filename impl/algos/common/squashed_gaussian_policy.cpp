@@ -25,6 +25,7 @@ typename SquashedGaussianPolicy<T>::Pass SquashedGaussianPolicy<T>::make_pass(in
   p.log_std = zeros();
   p.eps = zeros();
   p.pre_tanh = zeros();
+  p.tanh_u = zeros();
   p.action = zeros();
   p.logp = nn::RowVec<T>::Zero(max_batch);
   p.dhead = nn::Mat<T>::Zero(2 * action_dim_, max_batch);
@@ -50,7 +51,7 @@ void SquashedGaussianPolicy<T>::sample_with_noise(const nn::ConstMatRef<T>& obs,
     fail("SquashedGaussianPolicy: eps is ", eps.rows(), "x", eps.cols(), ", expected ", action_dim_, "x", B);
   pass.eps.leftCols(B) = eps;
   dist_.sample(pass.mean.leftCols(B), pass.log_std.leftCols(B), pass.eps.leftCols(B), pass.pre_tanh.leftCols(B),
-               pass.action.leftCols(B), pass.logp.head(B));
+               pass.tanh_u.leftCols(B), pass.action.leftCols(B), pass.logp.head(B));
 }
 
 template <typename T>
@@ -59,7 +60,7 @@ void SquashedGaussianPolicy<T>::sample(const nn::ConstMatRef<T>& obs, Rng& rng, 
   const Eigen::Index B = pass.batch;
   dist::fill_standard_normal<T>(rng, pass.eps.leftCols(B));
   dist_.sample(pass.mean.leftCols(B), pass.log_std.leftCols(B), pass.eps.leftCols(B), pass.pre_tanh.leftCols(B),
-               pass.action.leftCols(B), pass.logp.head(B));
+               pass.tanh_u.leftCols(B), pass.action.leftCols(B), pass.logp.head(B));
 }
 
 template <typename T>
@@ -78,8 +79,8 @@ void SquashedGaussianPolicy<T>::backward(Pass& pass, const nn::ConstMatRef<T>& d
          dL_dlogp.rows(), "x", dL_dlogp.cols(), ", expected ", action_dim_, "x", B, " and 1x", B);
   auto dmean = pass.dhead.topLeftCorner(action_dim_, B);
   auto dlog_std = pass.dhead.bottomLeftCorner(action_dim_, B);
-  dist_.sample_backward(pass.log_std.leftCols(B), pass.eps.leftCols(B), pass.pre_tanh.leftCols(B), dL_daction,
-                        dL_dlogp.row(0), dmean, dlog_std);
+  dist_.sample_backward_from_tanh(pass.log_std.leftCols(B), pass.eps.leftCols(B), pass.tanh_u.leftCols(B), dL_daction,
+                                  dL_dlogp.row(0), dmean, dlog_std);
   // Through the clamp: the network's raw log-std output is still in the workspace.
   const auto out = pass.ws.outputs[pass.ws.output_of.back()].topLeftCorner(2 * action_dim_, B);
   dist::clamp_log_std_backward<T>(out.bottomRows(action_dim_), log_std_min_, log_std_max_, dlog_std, dlog_std);

@@ -23,7 +23,7 @@ class SquashedGaussianPolicy {
  public:
   struct Pass {
     typename nn::Sequential<T>::Workspace ws;
-    nn::Mat<T> mean, log_std, eps, pre_tanh, action;  // action_dim x max_batch
+    nn::Mat<T> mean, log_std, eps, pre_tanh, tanh_u, action;  // action_dim x max_batch
     nn::RowVec<T> logp;                               // 1 x max_batch
     nn::Mat<T> dhead;                                 // 2 action_dim x max_batch
     int batch = 0;
@@ -42,7 +42,7 @@ class SquashedGaussianPolicy {
 
   Pass make_pass(int max_batch) const;
   // Reparameterised sample for obs (obs_dim x B): eps drawn from rng column by column; fills
-  // pass.action (in [-1, 1]), pass.logp, pass.pre_tanh (first B columns).
+  // pass.action (in [-1, 1]), pass.logp, pass.pre_tanh and its tanh (first B columns).
   void sample(const nn::ConstMatRef<T>& obs, Rng& rng, Pass& pass) const;
   // Same with eps given (tests, finite differences).
   void sample_with_noise(const nn::ConstMatRef<T>& obs, const nn::ConstMatRef<T>& eps, Pass& pass) const;

@@ -1,6 +1,7 @@
 #include "algos/eac/eac_agent.hpp"
 
 #include "algos/common/action_scaling.hpp"
+#include "algos/common/agent_streams.hpp"
 #include "algos/common/gemm_cost.hpp"
 #include "algos/eac/eac_core.hpp"
 #include "core/error.hpp"
@@ -14,8 +15,8 @@ class EacAgent final : public Agent, public HasUpdateCost {
  public:
   EacAgent(const EacSettings& s, const Space& obs_space, const Space& act_space, uint64_t seed)
       : s_(s), scaling_(act_space), obs_dim_(obs_space.flat_dim()), act_dim_(scaling_.dim()),
-        init_rng_(seed, 1), act_rng_(seed, 2), replay_rng_(seed, 3), noise_rng_(seed, 4),
-        core_(s, obs_dim_, act_dim_, s.batch_size, init_rng_), batch_(obs_dim_, act_dim_, s.batch_size),
+        streams_(seed),
+        core_(s, obs_dim_, act_dim_, s.batch_size, streams_.init), batch_(obs_dim_, act_dim_, s.batch_size),
         replay_(obs_dim_, act_dim_, static_cast<size_t>(s.buffer_size)) {
     if (obs_space.is_discrete()) fail("eac: the observation space is discrete; EAC needs a Box");
     act_pass_ = core_.policy().make_pass(1);
@@ -28,7 +29,7 @@ class EacAgent final : public Agent, public HasUpdateCost {
     if (obs.size() != obs_dim_) fail("eac: observation has ", obs.size(), " entries, expected ", obs_dim_);
     obs1_.col(0) = obs.cast<float>();
     if (explore)
-      core_.policy().sample(obs1_, act_rng_, act_pass_);
+      core_.policy().sample(obs1_, streams_.act, act_pass_);
     else
       core_.policy().deterministic(obs1_, act_pass_);
     scaling_.to_env(act_pass_.action.col(0), action);
@@ -43,11 +44,11 @@ class EacAgent final : public Agent, public HasUpdateCost {
     if (env_step < s_.first_update_step() || replay_.size() < static_cast<size_t>(s_.batch_size)) return;
     const int B = s_.batch_size;
     for (int k = 0; k < s_.updates_per_step; ++k) {
-      replay_.sample(B, replay_rng_, batch_);
+      replay_.sample(B, streams_.replay, batch_);
       const EacBatch<float> view{batch_.obs.leftCols(B), batch_.action.leftCols(B), batch_.next_obs.leftCols(B),
                                  batch_.reward.head(B), batch_.terminated.head(B)};
-      core_.update(view, noise_rng_, stats_);
-      ++updates_;
+      core_.update(view, streams_.noise, stats_);
+      ++streams_.updates;
       int i = 0;
       diag.add(i++, stats_.critic_loss);
       diag.add(i++, stats_.actor_loss);
@@ -67,28 +68,20 @@ class EacAgent final : public Agent, public HasUpdateCost {
   void save(ArchiveWriter& w) const override {
     core_.save(w, "agent.eac.");
     replay_.save(w, "agent.replay");
-    put_rng_state(w, "agent.rng.init", init_rng_.state());
-    put_rng_state(w, "agent.rng.act", act_rng_.state());
-    put_rng_state(w, "agent.rng.replay", replay_rng_.state());
-    put_rng_state(w, "agent.rng.noise", noise_rng_.state());
-    w.put_i64("agent.updates", updates_);
+    streams_.save(w);
   }
 
   void load(const ArchiveReader& r) override {
     core_.load(r, "agent.eac.");
     replay_.load(r, "agent.replay");
-    init_rng_.set_state(get_rng_state(r, "agent.rng.init"));
-    act_rng_.set_state(get_rng_state(r, "agent.rng.act"));
-    replay_rng_.set_state(get_rng_state(r, "agent.rng.replay"));
-    noise_rng_.set_state(get_rng_state(r, "agent.rng.noise"));
-    updates_ = r.get_i64("agent.updates");
+    streams_.load(r);
   }
 
  private:
   EacSettings s_;
   ActionScaling scaling_;
   int obs_dim_, act_dim_;
-  Rng init_rng_, act_rng_, replay_rng_, noise_rng_;
+  AgentStreams streams_;
   EacCore<float> core_;
   replay::ReplayBatch batch_;
   replay::ReplayBuffer replay_;
@@ -97,7 +90,6 @@ class EacAgent final : public Agent, public HasUpdateCost {
   Vec unit_action_;
   EacUpdateStats stats_;
   std::vector<std::string> names_;
-  int64_t updates_ = 0;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "algos/sac/sac_agent.hpp"
 
 #include "algos/common/action_scaling.hpp"
+#include "algos/common/agent_streams.hpp"
 #include "algos/common/finite.hpp"
 #include "algos/sac/sac_core.hpp"
 #include "core/error.hpp"
@@ -15,8 +16,8 @@ class SacAgent final : public Agent, public HasUpdateCost {
  public:
   SacAgent(const SacSettings& s, const Space& obs_space, const Space& act_space, uint64_t seed)
       : s_(s), scaling_(act_space), obs_dim_(obs_space.flat_dim()), act_dim_(scaling_.dim()),
-        init_rng_(seed, 1), act_rng_(seed, 2), replay_rng_(seed, 3), noise_rng_(seed, 4),
-        core_(s, obs_dim_, act_dim_, s.batch_size, init_rng_), batch_(obs_dim_, act_dim_, s.batch_size) {
+        streams_(seed), core_(s, obs_dim_, act_dim_, s.batch_size, streams_.init),
+        batch_(obs_dim_, act_dim_, s.batch_size) {
     if (obs_space.is_discrete()) fail("sac: the observation space is discrete; SAC needs a Box");
     const size_t capacity = static_cast<size_t>(s.buffer_size);
     if (s.per) {
@@ -46,7 +47,7 @@ class SacAgent final : public Agent, public HasUpdateCost {
     if (obs.size() != obs_dim_) fail("sac: observation has ", obs.size(), " entries, expected ", obs_dim_);
     obs1_.col(0) = obs.cast<float>();
     if (explore)
-      core_.policy().sample(obs1_, act_rng_, act_pass_);
+      core_.policy().sample(obs1_, streams_.act, act_pass_);
     else
       core_.policy().deterministic(obs1_, act_pass_);
     scaling_.to_env(act_pass_.action.col(0), action);
@@ -67,16 +68,16 @@ class SacAgent final : public Agent, public HasUpdateCost {
     const int B = s_.batch_size;
     for (int k = 0; k < s_.updates_per_step; ++k) {
       if (per_)
-        per_->sample(B, env_step, replay_rng_, batch_);
+        per_->sample(B, env_step, streams_.replay, batch_);
       else
-        uniform_->sample(B, replay_rng_, batch_);
+        uniform_->sample(B, streams_.replay, batch_);
       const SacBatch<float> view{batch_.obs.leftCols(B),    batch_.action.leftCols(B), batch_.next_obs.leftCols(B),
                                  batch_.reward.head(B),     batch_.terminated.head(B), batch_.weight.head(B)};
-      core_.update(view, noise_rng_, stats_);
+      core_.update(view, streams_.noise, stats_);
       if (per_)
         per_->update_priorities(std::span<const size_t>(batch_.indices.data(), size_t(B)),
                                 std::span<const double>(core_.priorities().data(), size_t(B)));
-      ++updates_;
+      ++streams_.updates;
       int i = 0;
       diag.add(i++, stats_.critic_loss);
       diag.add(i++, stats_.actor_loss);
@@ -101,11 +102,7 @@ class SacAgent final : public Agent, public HasUpdateCost {
       per_->save(w, "agent.replay");
     else
       uniform_->save(w, "agent.replay");
-    put_rng_state(w, "agent.rng.init", init_rng_.state());
-    put_rng_state(w, "agent.rng.act", act_rng_.state());
-    put_rng_state(w, "agent.rng.replay", replay_rng_.state());
-    put_rng_state(w, "agent.rng.noise", noise_rng_.state());
-    w.put_i64("agent.updates", updates_);
+    streams_.save(w);
   }
 
   void load(const ArchiveReader& r) override {
@@ -114,18 +111,14 @@ class SacAgent final : public Agent, public HasUpdateCost {
       per_->load(r, "agent.replay");
     else
       uniform_->load(r, "agent.replay");
-    init_rng_.set_state(get_rng_state(r, "agent.rng.init"));
-    act_rng_.set_state(get_rng_state(r, "agent.rng.act"));
-    replay_rng_.set_state(get_rng_state(r, "agent.rng.replay"));
-    noise_rng_.set_state(get_rng_state(r, "agent.rng.noise"));
-    updates_ = r.get_i64("agent.updates");
+    streams_.load(r);
   }
 
  private:
   SacSettings s_;
   ActionScaling scaling_;
   int obs_dim_, act_dim_;
-  Rng init_rng_, act_rng_, replay_rng_, noise_rng_;
+  AgentStreams streams_;
   SacCore<float> core_;
   replay::ReplayBatch batch_;
   std::unique_ptr<replay::ReplayBuffer> uniform_;
@@ -135,7 +128,6 @@ class SacAgent final : public Agent, public HasUpdateCost {
   Vec unit_action_;
   SacUpdateStats stats_;
   std::vector<std::string> names_;
-  int64_t updates_ = 0;
 };
 
 }  // namespace
