@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "replicate/engine.hpp"
 #include "replicate/local_executor.hpp"
+#include "replicate/run_listing.hpp"
 #include "replicate/slurm_executor.hpp"
 #include "replicate/slurm_status.hpp"
 
@@ -58,7 +59,7 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
   struct Args {
     rp::ReplicateOptions opt;
     PathArgs paths;
-    bool list = false, no_report = false, no_figures = false, status = false;
+    bool list = false, list_hashes = false, no_report = false, no_figures = false, status = false;
     std::string executor = "local";
     rp::SlurmOptions slurm;
   };
@@ -73,6 +74,9 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
       ->default_val("local");
   cmd->add_flag("--dry-run", a->opt.dry_run, "Print the grid and its estimated cost, run nothing");
   cmd->add_flag("--list", a->list, "List the papers and their budgets");
+  cmd->add_flag("--list-hashes", a->list_hashes,
+                "Print the budget's expanded grid, one line per run (group, algo, env, seed, steps, hash, "
+                "final.json present), and run nothing");
   cmd->add_flag("--no-report", a->no_report, "Stop after the analysis");
   cmd->add_flag("--no-figures", a->no_figures, "Write the report without running the plotting script");
   add_path_options(cmd, a->paths);
@@ -106,6 +110,12 @@ rlrepro::cli::CommandRegistrar reg_replicate("", 40, [](CLI::App& app) {
       return;
     }
     if (a->opt.paper.empty()) rlrepro::fail("replicate: --paper is required (papers: ", rlrepro::join(rp::list_papers(paths.source)), ")");
+    if (a->list_hashes) {
+      if (a->status || a->opt.dry_run) rlrepro::fail("--list-hashes runs nothing; it cannot be combined with --status or --dry-run");
+      const auto ref = rp::load_paper(paths, a->opt.paper);
+      std::cout << rp::list_run_hashes(rp::expand_grid(ref, a->opt.budget, paths.runs));
+      return;
+    }
     const fs::path submissions = rp::results_dir(paths, a->opt.paper, a->opt.budget) / "slurm";
     if (a->status) {
       rp::load_paper(paths, a->opt.paper);  // an unknown paper is named as such, not as "no submission"

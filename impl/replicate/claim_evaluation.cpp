@@ -36,9 +36,11 @@ struct Row {
   std::string unusable_reason;
   double p_claim = kNaN, p_opp = kNaN;
   bool ci_rule = false;  // value/ci_contains: reproduced unless the value is rejected
-  // For seeds needed at the family level (compare rows).
+  // For seeds needed at the family level (compare and equivalence rows).
   bool has_power = false;
   double difference = 0.0, std_x = 0.0, std_y = 0.0;
+  std::optional<stats::MarginTest> margin_test;  // equivalence rows: which margin test the power is of
+  double margin = 0.0;
   std::string verdict, reason;
 };
 
@@ -201,6 +203,23 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
     effect["ci_1m2alpha"] = {ci.low, ci.high};
     effect["ci95"] = {ci95.low, ci95.high};
     row.j["welch"] = {{"df", t.df}, {"t_low", t.t_low}, {"standard_error", t.standard_error}};
+    // Power at the observed difference and spreads, at alpha (stats/power.hpp: Satterthwaite's model
+    // of the standard error; non-inferiority by the noncentral t, TOST by the joint probability).
+    const double sx = stats::sample_std(x), sy = stats::sample_std(y);
+    const int nx = static_cast<int>(x.size()), ny = static_cast<int>(y.size());
+    const double alpha = ref.stats.alpha;
+    row.has_power = !tost || alpha < 0.5;  // TOST at alpha >= 0.5 is degenerate (t_c <= 0)
+    if (row.has_power) {
+      row.j["power"] = finite_or_null(tost ? stats::tost_power(diff, sx, nx, sy, ny, margin, alpha)
+                                           : stats::noninferiority_power(diff, sx, nx, sy, ny, margin, alpha));
+      row.j["power_method"] = tost ? "joint probability of the two one-sided Welch rejections, Satterthwaite df"
+                                   : "noncentral t at -margin, Satterthwaite df";
+    }
+    row.difference = diff;
+    row.std_x = sx;
+    row.std_y = sy;
+    row.margin = margin;
+    row.margin_test = tost ? stats::MarginTest::tost : stats::MarginTest::noninferiority;
     if (tost) {
       row.j["welch"]["t_high"] = t.t_high;
       row.p_claim = t.p;
@@ -434,7 +453,24 @@ void decide_row(Row& r, double alpha, int family_size, double target_power) {
     r.reason = cat(margin_test ? "the difference's interval straddles the margin: neither shown"
                                : "neither direction significant",
                    " (Holm-adjusted p = ", fmt_p(pc), ")");
-    if (r.has_power) {
+    if (r.has_power && r.margin_test) {
+      // As for compare rows: seeds per group at the strictest Holm level, at the observed difference.
+      const double a = alpha / std::max(1, family_size);
+      const auto need =
+          stats::margin_seeds_needed(*r.margin_test, r.difference, r.std_x, r.std_y, r.margin, a, target_power);
+      r.j["seeds_needed"] = {{"reached", need.reached}, {"seeds", need.seeds}, {"alpha", a}, {"target_power", target_power}};
+      const bool tost = *r.margin_test == stats::MarginTest::tost;
+      const bool wrong_side = tost ? !(std::fabs(r.difference) < r.margin) : !(r.difference > -r.margin);
+      r.reason += need.reached
+                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed difference (alpha ", alpha,
+                            "), about ", need.seeds, " seeds per group would give ", fmt_p(target_power), " at alpha/",
+                            std::max(1, family_size))
+                  : wrong_side
+                      ? cat("; the observed difference lies ", tost ? "outside the margin" : "below -margin",
+                            ", so no number of seeds would give power")
+                      : cat("; more than ", need.seeds, " seeds per group would be needed for ", fmt_p(target_power),
+                            " power at alpha/", std::max(1, family_size));
+    } else if (r.has_power) {
       // Seeds needed at the strictest Holm level (alpha / family size), the honest worst case.
       const double a = alpha / std::max(1, family_size);
       const auto need = stats::seeds_needed(r.difference, r.std_x, r.std_y, a, target_power);

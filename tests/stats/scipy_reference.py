@@ -14,7 +14,7 @@ import sys
 try:
     import numpy as np
     import scipy
-    from scipy import optimize, stats
+    from scipy import integrate, optimize, special, stats
 except ImportError as e:  # exit status 77 tells the C++ runner to skip, not fail
     print(f"cannot import SciPy/NumPy: {e}", end="")
     sys.exit(77)
@@ -174,6 +174,44 @@ def power(case):
     return {"power": float(1 - beta), "nu": nu}
 
 
+def margin_power(case):
+    """Power of non-inferiority and TOST under Satterthwaite's model of the standard error
+    (se^2 ~ sigma_d^2 chi2_nu / nu, independent of d ~ N(delta, sigma_d^2)), written from that model.
+    Each one-sided rejection probability is SciPy's noncentral t (nct.sf at t_{1-alpha,nu}; SciPy 1.10
+    wraps Boost's nct, so it is also integrated here: E_S[Phi(lambda - t_c S)]); the TOST joint
+    probability E_S[Phi(a - t_c S) - Phi(b + t_c S)]+ is integrated with QUADPACK (integrate.quad)
+    over the density of S = chi_nu / sqrt(nu), written from its definition."""
+    s1, s2, n1, n2 = case["s1"], case["s2"], case["n1"], case["n2"]
+    delta, margin, alpha = case["delta"], case["margin"], case["alpha"]
+    v1, v2 = s1 * s1 / n1, s2 * s2 / n2
+    nu = (v1 + v2) ** 2 / (v1 ** 2 / (n1 - 1) + v2 ** 2 / (n2 - 1))
+    sd = math.sqrt(v1 + v2)
+    tc = t_upper_quantile(alpha, nu)
+    with np.errstate(all="ignore"):
+        p_low = float(stats.nct.sf(tc, nu, (delta + margin) / sd))    # rejects d <= -margin
+        p_high = float(stats.nct.sf(tc, nu, (margin - delta) / sd))   # rejects d >= +margin
+    a, b = (margin - delta) / sd, (-margin - delta) / sd
+    log_norm = math.log(2.0) * (1.0 - nu / 2.0) - math.lgamma(nu / 2.0) + 0.5 * math.log(nu)
+
+    def density(s):  # sqrt(nu) chi_pdf(s sqrt(nu); nu), chi_pdf(x; k) = x^(k-1) e^(-x^2/2) / (2^(k/2-1) Gamma(k/2))
+        x = s * math.sqrt(nu)
+        return math.exp(log_norm + (nu - 1.0) * math.log(x) - 0.5 * x * x) if x > 0 else (math.exp(log_norm) if nu == 1 else 0.0)
+
+    def integrate_over_s(f, upper):
+        upper = min(upper, 50.0)  # beyond s = 50 the density is below 1e-500
+        if upper <= 0:
+            return 0.0
+        pts = [p for p in (1.0, 1.0 - 3.0 / math.sqrt(nu), 1.0 + 3.0 / math.sqrt(nu)) if 0 < p < upper]
+        return float(integrate.quad(lambda s: f(s) * density(s), 0.0, upper, points=pts or None,
+                                    epsabs=1e-13, epsrel=1e-11, limit=500)[0])
+
+    ndtr = special.ndtr
+    tost = integrate_over_s(lambda s: max(ndtr(a - tc * s) - ndtr(b + tc * s), 0.0), (a - b) / (2 * tc))
+    noninf = integrate_over_s(lambda s: ndtr((delta + margin) / sd - tc * s), 50.0)
+    return {"noninferiority": p_low, "noninferiority_integral": noninf, "upper_one_sided": p_high, "tost": tost,
+            "nu": nu}
+
+
 def descriptive(case):
     x = np.asarray(case["x"], float)
     return {"mean": float(x.mean()), "median": float(np.median(x)), "iqm": float(stats.trim_mean(x, 0.25)),
@@ -182,7 +220,7 @@ def descriptive(case):
 
 
 HANDLERS = {"welch": welch, "tost": tost, "mwu": mwu, "bootstrap": bootstrap, "stratified": stratified, "poi": poi,
-            "holm": holm, "power": power, "descriptive": descriptive}
+            "holm": holm, "power": power, "margin_power": margin_power, "descriptive": descriptive}
 
 
 def main():
