@@ -9,27 +9,19 @@
 
 namespace rlrepro::algos {
 
-namespace {
-optim::AdamConfig adam(double lr, double weight_decay = 0.0) {
-  optim::AdamConfig c;
-  c.lr = lr;
-  c.weight_decay = weight_decay;
-  return c;
-}
-}  // namespace
-
 template <typename T>
 DeterministicCore<T>::DeterministicCore(const DeterministicSettings& settings, int obs_dim, int action_dim,
                                         int max_batch, Rng& init_rng, const std::string& owner)
     : s_(settings), owner_(owner), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
       actor_((s_.validate(owner), obs_dim), action_dim, s_.actor_hidden, s_.final_layer_init, init_rng),
-      actor_target_(actor_), actor_opt_(actor_.net().param_count(), adam(s_.actor_lr)) {
+      actor_target_(actor_), actor_opt_(actor_.net().param_count(), optim::AdamConfig{.lr = s_.actor_lr}) {
   if (max_batch <= 0) fail(owner_, ": max_batch must be positive, got ", max_batch);
   const int critics = s_.twin_q ? 2 : 1;
   for (int l = 0; l < critics; ++l) {
     q_.emplace_back(obs_dim, action_dim, s_.critic_hidden, s_.critic_action_layer, s_.final_layer_init, init_rng);
     for (int p = 0; p < q_.back().part_count(); ++p)
-      q_opt_.emplace_back(q_.back().part(p).param_count(), adam(s_.critic_lr, s_.critic_weight_decay));
+      q_opt_.emplace_back(q_.back().part(p).param_count(),
+                         optim::AdamConfig{.lr = s_.critic_lr, .weight_decay = s_.critic_weight_decay});
   }
   q_target_ = q_;  // targets start as copies (sfujim: copy.deepcopy; Lillicrap Algorithm 1)
 

@@ -12,42 +12,34 @@
 
 namespace rlrepro::algos {
 
-namespace {
-optim::AdamConfig adam_with_lr(double lr) {
-  optim::AdamConfig c;
-  c.lr = lr;
-  return c;
-}
-}  // namespace
-
 template <typename T>
 EacCore<T>::EacCore(const EacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng)
     : s_(settings), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
       policy_((s_.validate(), obs_dim), action_dim, s_.hidden, init_rng, T(s_.log_std_min), T(s_.log_std_max)),
-      policy_opt_(policy_.net().param_count(), adam_with_lr(s_.lr)),
-      v_opt_(0, adam_with_lr(s_.lr)),
-      transition_opt_(0, adam_with_lr(s_.model_lr)),
-      inverse_opt_(0, adam_with_lr(s_.model_lr)) {
+      policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
+      v_opt_(0, optim::AdamConfig{.lr = s_.lr}),
+      transition_opt_(0, optim::AdamConfig{.lr = s_.model_lr}),
+      inverse_opt_(0, optim::AdamConfig{.lr = s_.model_lr}) {
   if (max_batch <= 0) fail("eac: max_batch must be positive, got ", max_batch);
   const int critics = s_.twin_q ? 2 : 1;
   for (int l = 0; l < critics; ++l) {
     q_.emplace_back(obs_dim, action_dim, s_.hidden, init_rng);
-    q_opt_.emplace_back(q_.back().net().param_count(), adam_with_lr(s_.lr));
+    q_opt_.emplace_back(q_.back().net().param_count(), optim::AdamConfig{.lr = s_.lr});
     q_pass_.push_back(q_.back().make_pass(max_batch));
     q_sa_.push_back(nn::RowVec<T>::Zero(max_batch));
   }
   v_ = nn::make_mlp<T>(obs_dim, s_.hidden, 1, nn::Activation::ReLU);
   nn::init_pytorch_default(v_, init_rng);
   v_target_ = v_;
-  v_opt_ = optim::Adam<T>(v_.param_count(), adam_with_lr(s_.lr));
+  v_opt_ = optim::Adam<T>(v_.param_count(), optim::AdamConfig{.lr = s_.lr});
   v_ws_ = v_.make_workspace(max_batch);
   v_target_ws_ = v_target_.make_workspace(max_batch);
   const T lo = T(s_.model_log_std_min), hi = T(s_.model_log_std_max);
   transition_ = GaussianModel<T>(obs_dim, action_dim, obs_dim, s_.model_hidden, init_rng, lo, hi,
                                  s_.transition_predicts_delta);
   inverse_ = GaussianModel<T>(obs_dim, obs_dim, action_dim, s_.model_hidden, init_rng, lo, hi, false);
-  transition_opt_ = optim::Adam<T>(transition_.net().param_count(), adam_with_lr(s_.model_lr));
-  inverse_opt_ = optim::Adam<T>(inverse_.net().param_count(), adam_with_lr(s_.model_lr));
+  transition_opt_ = optim::Adam<T>(transition_.net().param_count(), optim::AdamConfig{.lr = s_.model_lr});
+  inverse_opt_ = optim::Adam<T>(inverse_.net().param_count(), optim::AdamConfig{.lr = s_.model_lr});
 
   pi_pass_ = policy_.make_pass(max_batch);
   v_ws_ = v_.make_workspace(max_batch);

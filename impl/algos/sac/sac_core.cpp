@@ -9,32 +9,24 @@
 
 namespace rlrepro::algos {
 
-namespace {
-optim::AdamConfig adam_with_lr(double lr) {
-  optim::AdamConfig c;
-  c.lr = lr;
-  return c;
-}
-}  // namespace
-
 template <typename T>
 SacCore<T>::SacCore(const SacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng)
     : s_(settings), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
       policy_((s_.validate(), obs_dim), action_dim, s_.hidden, init_rng, T(s_.log_std_min), T(s_.log_std_max)),
-      policy_opt_(policy_.net().param_count(), adam_with_lr(s_.lr)),
-      v_opt_(0, adam_with_lr(s_.lr)),
-      alpha_opt_(1, adam_with_lr(s_.alpha_lr)) {
+      policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
+      v_opt_(0, optim::AdamConfig{.lr = s_.lr}),
+      alpha_opt_(1, optim::AdamConfig{.lr = s_.alpha_lr}) {
   if (max_batch <= 0) fail("sac: max_batch must be positive, got ", max_batch);
   const int critics = s_.twin_q ? 2 : 1;
   for (int l = 0; l < critics; ++l) {
     q_.emplace_back(obs_dim, action_dim, s_.hidden, init_rng);
-    q_opt_.emplace_back(q_.back().net().param_count(), adam_with_lr(s_.lr));
+    q_opt_.emplace_back(q_.back().net().param_count(), optim::AdamConfig{.lr = s_.lr});
   }
   if (s_.v1()) {
     v_ = nn::make_mlp<T>(obs_dim, s_.hidden, 1, nn::Activation::ReLU);
     nn::init_pytorch_default(v_, init_rng);
     v_target_ = v_;
-    v_opt_ = optim::Adam<T>(v_.param_count(), adam_with_lr(s_.lr));
+    v_opt_ = optim::Adam<T>(v_.param_count(), optim::AdamConfig{.lr = s_.lr});
     v_ws_ = v_.make_workspace(max_batch);
     v_target_ws_ = v_target_.make_workspace(max_batch);
   } else {

@@ -10,14 +10,6 @@
 
 namespace rlrepro::algos {
 
-namespace {
-optim::AdamConfig adam_with_lr(double lr) {
-  optim::AdamConfig c;
-  c.lr = lr;
-  return c;
-}
-}  // namespace
-
 template <typename T>
 SpacCore<T>::SpacCore(const SpacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng)
     : s_(settings), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
@@ -25,9 +17,9 @@ SpacCore<T>::SpacCore(const SpacSettings& settings, int obs_dim, int action_dim,
               T(s_.log_std_max)),
       q_(obs_dim, action_dim, s_.hidden, init_rng),
       v_(nn::make_mlp<T>(obs_dim, s_.hidden, 1, nn::Activation::ReLU)),
-      policy_opt_(policy_.net().param_count(), adam_with_lr(s_.lr)),
-      q_opt_(q_.net().param_count(), adam_with_lr(s_.lr)),
-      v_opt_(v_.param_count(), adam_with_lr(s_.lr)) {
+      policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
+      q_opt_(q_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
+      v_opt_(v_.param_count(), optim::AdamConfig{.lr = s_.lr}) {
   if (max_batch <= 0) fail("spac: max_batch must be positive, got ", max_batch);
   nn::init_pytorch_default(v_, init_rng);
   v_target_ = v_;  // the target starts as a copy
