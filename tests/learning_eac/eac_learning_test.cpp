@@ -15,70 +15,34 @@
 #include "algos/eac/eac_agent.hpp"
 #include "core/cpu_cache.hpp"
 #include "envs/registry.hpp"
+#include "tests/support/learning_loop.hpp"
 
 namespace rlrepro::algos {
 namespace {
-
-double evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
-  double total = 0;
-  Vec action;
-  for (int e = 0; e < episodes; ++e) {
-    Vec obs = env.reset(seed * 1000 + e);
-    while (true) {
-      agent.act(obs, action, false);
-      const StepResult r = env.step(action);
-      total += r.reward;
-      if (r.terminated || r.truncated) break;
-      obs = r.obs;
-    }
-  }
-  return total / episodes;
-}
 
 int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed, int64_t max_steps, double threshold) {
   configure_eigen_caches();
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  const auto report = [&](const char* outcome, int64_t step) {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
-                outcome, (long long)step, wall, double(std::clock() - cpu0) / CLOCKS_PER_SEC);
-  };
+  const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   auto env = make_env(env_name);
   auto eval_env = make_env(env_name);
   auto agent = make_eac_agent(s, env->observation_space(), env->action_space(), seed);
   const auto names = agent->diagnostic_names();
-  Diagnostics diag(names);
-  Rng explore(seed, 2);
-  Vec obs = env->reset(seed), action(env->action_space().flat_dim());
-  for (int64_t step = 1; step <= max_steps; ++step) {
-    if (step - 1 < agent->random_start_steps()) {
-      for (int i = 0; i < action.size(); ++i)
-        action[i] = explore.uniform(env->action_space().low[i], env->action_space().high[i]);
-    } else {
-      agent->act(obs, action, true);
-    }
-    const StepResult r = env->step(action);
-    agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
-    agent->update(step, diag);
-    obs = (r.terminated || r.truncated) ? env->reset() : r.obs;
-    if (step % 1000 == 0) {
-      const double ret = evaluate(*agent, *eval_env, seed + 17, 10);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::printf("%s seed %llu step %lld (%.0f s): eval return %.1f", env_name.c_str(), (unsigned long long)seed,
-                  (long long)step, wall, ret);
-      for (size_t i = 0; i < names.size(); ++i) std::printf(" %s %.4g", names[i].c_str(), diag.mean(int(i)));
-      std::printf("\n");
-      std::fflush(stdout);
-      diag.reset();
-      if (ret >= threshold) {
-        report("threshold met", step);
-        return step;
-      }
-    }
-  }
-  report("threshold NOT met", max_steps);
-  return -1;
+  const int64_t reached = testing::train_until(
+      *agent, *env, *eval_env, seed, max_steps, 10, [&](int64_t step, const testing::Evaluation& e, Diagnostics& diag) {
+        std::printf("%s seed %llu step %lld (%.0f s): eval return %.1f", env_name.c_str(), (unsigned long long)seed,
+                    (long long)step, seconds(), e.mean_return);
+        for (size_t i = 0; i < names.size(); ++i) std::printf(" %s %.4g", names[i].c_str(), diag.mean(int(i)));
+        std::printf("\n");
+        std::fflush(stdout);
+        diag.reset();
+        return e.mean_return >= threshold;
+      });
+  std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
+              reached > 0 ? "threshold met" : "threshold NOT met", (long long)(reached > 0 ? reached : max_steps),
+              seconds(), double(std::clock() - cpu0) / CLOCKS_PER_SEC);
+  return reached;
 }
 
 void expect_inverted_pendulum_reaches_900(uint64_t seed) {

@@ -13,25 +13,10 @@
 #include "algos/sac/sac_agent.hpp"
 #include "core/cpu_cache.hpp"
 #include "envs/registry.hpp"
+#include "tests/support/learning_loop.hpp"
 
 namespace rlrepro::algos {
 namespace {
-
-double evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
-  double total = 0;
-  Vec action;
-  for (int e = 0; e < episodes; ++e) {
-    Vec obs = env.reset(seed * 1000 + e);
-    while (true) {
-      agent.act(obs, action, false);
-      const StepResult r = env.step(action);
-      total += r.reward;
-      if (r.terminated || r.truncated) break;
-      obs = r.obs;
-    }
-  }
-  return total / episodes;
-}
 
 // Returns the env step of the first evaluation at or above `threshold`, or -1.
 int64_t steps_to_reach(const std::string& env_name, SacSettings s, uint64_t seed, int64_t max_steps, double threshold) {
@@ -39,29 +24,13 @@ int64_t steps_to_reach(const std::string& env_name, SacSettings s, uint64_t seed
   auto env = make_env(env_name);
   auto eval_env = make_env(env_name);
   auto agent = make_sac_agent(s, env->observation_space(), env->action_space(), seed);
-  Diagnostics diag(agent->diagnostic_names());
-  Rng explore(seed, 2);
-  Vec obs = env->reset(seed), action(env->action_space().flat_dim());
-  for (int64_t step = 1; step <= max_steps; ++step) {
-    if (step - 1 < agent->random_start_steps()) {
-      for (int i = 0; i < action.size(); ++i)
-        action[i] = explore.uniform(env->action_space().low[i], env->action_space().high[i]);
-    } else {
-      agent->act(obs, action, true);
-    }
-    const StepResult r = env->step(action);
-    agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
-    agent->update(step, diag);
-    obs = (r.terminated || r.truncated) ? env->reset() : r.obs;
-    if (step % 1000 == 0) {
-      const double ret = evaluate(*agent, *eval_env, seed + 17, 10);
-      std::printf("%s seed %llu step %lld: eval return %.1f\n", env_name.c_str(), (unsigned long long)seed,
-                  (long long)step, ret);
-      std::fflush(stdout);
-      if (ret >= threshold) return step;
-    }
-  }
-  return -1;
+  return testing::train_until(*agent, *env, *eval_env, seed, max_steps, 10,
+                              [&](int64_t step, const testing::Evaluation& e, Diagnostics&) {
+                                std::printf("%s seed %llu step %lld: eval return %.1f\n", env_name.c_str(),
+                                            (unsigned long long)seed, (long long)step, e.mean_return);
+                                std::fflush(stdout);
+                                return e.mean_return >= threshold;
+                              });
 }
 
 void pendulum(uint64_t seed) {

@@ -17,32 +17,10 @@
 #include "algos/spac/spac_agent.hpp"
 #include "core/cpu_cache.hpp"
 #include "envs/registry.hpp"
+#include "tests/support/learning_loop.hpp"
 
 namespace rlrepro::algos {
 namespace {
-
-struct Eval {
-  double mean_return = 0, terminated_fraction = 0;
-};
-
-Eval evaluate(Agent& agent, Env& env, uint64_t seed, int episodes) {
-  Eval e;
-  Vec action;
-  for (int k = 0; k < episodes; ++k) {
-    Vec obs = env.reset(seed * 1000 + k);
-    while (true) {
-      agent.act(obs, action, false);
-      const StepResult r = env.step(action);
-      e.mean_return += r.reward;
-      if (r.terminated) e.terminated_fraction += 1;
-      if (r.terminated || r.truncated) break;
-      obs = r.obs;
-    }
-  }
-  e.mean_return /= episodes;
-  e.terminated_fraction /= episodes;
-  return e;
-}
 
 // The env step of the first evaluation that `good` accepts, or -1.
 template <typename Good>
@@ -54,31 +32,17 @@ int64_t steps_to(const std::string& env_name, const SpacSettings& s, uint64_t se
   auto env = make_env(env_name);
   auto eval_env = make_env(env_name);
   auto agent = make_spac_agent(s, env->observation_space(), env->action_space(), seed);
-  Diagnostics diag(agent->diagnostic_names());
-  Rng explore(seed, 2);
-  Vec obs = env->reset(seed), action(env->action_space().flat_dim());
-  int64_t reached = -1;
-  for (int64_t step = 1; step <= max_steps && reached < 0; ++step) {
-    if (step - 1 < agent->random_start_steps()) {
-      for (int i = 0; i < action.size(); ++i)
-        action[i] = explore.uniform(env->action_space().low[i], env->action_space().high[i]);
-    } else {
-      agent->act(obs, action, true);
-    }
-    const StepResult r = env->step(action);
-    agent->observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
-    agent->update(step, diag);
-    obs = (r.terminated || r.truncated) ? env->reset() : r.obs;
-    if (step % 1000 == 0) {
-      const Eval e = evaluate(*agent, *eval_env, seed + 17, episodes);
-      std::printf("%s seed %llu step %lld: eval return %.1f, terminated (MultiGoal: goal) %.0f%%, E_pi[pi] %.3g, std %.3g\n",
-                  env_name.c_str(), (unsigned long long)seed, (long long)step, e.mean_return,
-                  100 * e.terminated_fraction, diag.mean(diag.index("pi_sq_mean")), diag.mean(diag.index("policy_std")));
-      std::fflush(stdout);
-      diag.reset();
-      if (good(e)) reached = step;
-    }
-  }
+  const int64_t reached = testing::train_until(
+      *agent, *env, *eval_env, seed, max_steps, episodes,
+      [&](int64_t step, const testing::Evaluation& e, Diagnostics& diag) {
+        std::printf("%s seed %llu step %lld: eval return %.1f, terminated (MultiGoal: goal) %.0f%%, E_pi[pi] %.3g, std %.3g\n",
+                    env_name.c_str(), (unsigned long long)seed, (long long)step, e.mean_return,
+                    100 * e.terminated_fraction, diag.mean(diag.index("pi_sq_mean")),
+                    diag.mean(diag.index("policy_std")));
+        std::fflush(stdout);
+        diag.reset();
+        return good(e);
+      });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
@@ -93,7 +57,7 @@ void expect_multigoal_reaches_goals(uint64_t seed) {
   s.hidden = {100, 100};
   s.start_steps = 1000;
   const int64_t reached =
-      steps_to("MultiGoal-v0", s, seed, 10000, 20, [](const Eval& e) { return e.terminated_fraction >= 0.8; });
+      steps_to("MultiGoal-v0", s, seed, 10000, 20, [](const testing::Evaluation& e) { return e.terminated_fraction >= 0.8; });
   EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached a goal in 80% of episodes within 10,000 steps";
 }
 
@@ -101,7 +65,7 @@ void expect_inverted_pendulum_reaches_950(uint64_t seed) {
   SpacSettings s;
   s.start_steps = 5000;
   const int64_t reached =
-      steps_to("InvertedPendulum-v4", s, seed, 30000, 10, [](const Eval& e) { return e.mean_return >= 950; });
+      steps_to("InvertedPendulum-v4", s, seed, 30000, 10, [](const testing::Evaluation& e) { return e.mean_return >= 950; });
   EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached 950 within 30,000 steps";
 }
 
