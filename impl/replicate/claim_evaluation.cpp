@@ -418,6 +418,13 @@ std::string fmt_p(double p) {
   return buf;
 }
 
+// Levels and powers in reasons: 0.05, 0.8 (not 0.050000000000000003).
+std::string fmt_level(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 void decide_row(Row& r, double alpha, int family_size, double target_power) {
   if (!r.usable) {
     r.verdict = kInconclusive;
@@ -462,23 +469,23 @@ void decide_row(Row& r, double alpha, int family_size, double target_power) {
       const bool tost = *r.margin_test == stats::MarginTest::tost;
       const bool wrong_side = tost ? !(std::fabs(r.difference) < r.margin) : !(r.difference > -r.margin);
       r.reason += need.reached
-                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed difference (alpha ", alpha,
-                            "), about ", need.seeds, " seeds per group would give ", fmt_p(target_power), " at alpha/",
-                            std::max(1, family_size))
+                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed difference (alpha ",
+                            fmt_level(alpha), "), about ", need.seeds, " seeds per group would give ",
+                            fmt_level(target_power), " at alpha/", std::max(1, family_size))
                   : wrong_side
                       ? cat("; the observed difference lies ", tost ? "outside the margin" : "below -margin",
                             ", so no number of seeds would give power")
-                      : cat("; more than ", need.seeds, " seeds per group would be needed for ", fmt_p(target_power),
-                            " power at alpha/", std::max(1, family_size));
+                      : cat("; more than ", need.seeds, " seeds per group would be needed for ",
+                            fmt_level(target_power), " power at alpha/", std::max(1, family_size));
     } else if (r.has_power) {
       // Seeds needed at the strictest Holm level (alpha / family size), the honest worst case.
       const double a = alpha / std::max(1, family_size);
       const auto need = stats::seeds_needed(r.difference, r.std_x, r.std_y, a, target_power);
       r.j["seeds_needed"] = {{"reached", need.reached}, {"seeds", need.seeds}, {"alpha", a}, {"target_power", target_power}};
       r.reason += r.difference > 0 && need.reached
-                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed effect (alpha ", alpha,
-                            "), about ", need.seeds, " seeds per group would give ", fmt_p(target_power),
-                            " at alpha/", std::max(1, family_size))
+                      ? cat("; power ", fmt_p(r.j.value("power", 0.0)), " at the observed effect (alpha ",
+                            fmt_level(alpha), "), about ", need.seeds, " seeds per group would give ",
+                            fmt_level(target_power), " at alpha/", std::max(1, family_size))
                       : cat("; the observed effect is not in the claimed direction, so no number of seeds would "
                             "give power");
     }
