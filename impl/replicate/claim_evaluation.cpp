@@ -97,6 +97,22 @@ bool all_equal(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); });
 }
 
+// The two groups' values as x and y, negated for a lower-is-better metric so that every test looks
+// for "x above y" ("worse" is always "below"); false, with the reason on the row, when either group
+// has fewer than 2 usable runs.
+bool signed_pair(const Claim& c, const std::string& a, const GroupSample& sa, const std::string& b,
+                 const GroupSample& sb, Row& row, std::vector<double>& x, std::vector<double>& y) {
+  if (sa.values.size() < 2 || sb.values.size() < 2) {
+    row.unusable_reason = cat("too few usable runs (", a, ": ", sa.values.size(), ", ", b, ": ", sb.values.size(),
+                              "; at least 2 each)");
+    return false;
+  }
+  const double sign = c.direction == "lower" ? -1.0 : 1.0;
+  for (double v : sa.values) x.push_back(sign * v);
+  for (double v : sb.values) y.push_back(sign * v);
+  return true;
+}
+
 // "better beats worse" on one env.
 Row compare_row(const Reference& ref, const Claim& c, const std::string& better, const std::string& worse,
                 const std::string& env, const SampleSource& source) {
@@ -110,16 +126,8 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
            {"better", sample_json(ref, c.id, better, env, sb)},
            {"worse", sample_json(ref, c.id, worse, env, sw)},
            {"test", c.test}};
-  if (sb.values.size() < 2 || sw.values.size() < 2) {
-    row.unusable_reason = cat("too few usable runs (", better, ": ", sb.values.size(), ", ", worse, ": ",
-                              sw.values.size(), "; at least 2 each)");
-    return row;
-  }
-  // Tests look for "x above y"; a lower-is-better metric is negated so the same tests apply.
-  const double sign = c.direction == "lower" ? -1.0 : 1.0;
   std::vector<double> x, y;
-  for (double v : sb.values) x.push_back(sign * v);
-  for (double v : sw.values) y.push_back(sign * v);
+  if (!signed_pair(c, better, sb, worse, sw, row, x, y)) return row;
   row.usable = true;
   const double diff = stats::mean(x) - stats::mean(y);
   json effect = {{"mean_difference", diff},
@@ -166,16 +174,8 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
            {"first", sample_json(ref, c.id, first, env, sa)},
            {"second", sample_json(ref, c.id, second, env, sb)},
            {"test", c.test}};
-  if (sa.values.size() < 2 || sb.values.size() < 2) {
-    row.unusable_reason = cat("too few usable runs (", first, ": ", sa.values.size(), ", ", second, ": ",
-                              sb.values.size(), "; at least 2 each)");
-    return row;
-  }
-  // As in compare_row, a lower-is-better metric is negated, so "worse" is always "below".
-  const double sign = c.direction == "lower" ? -1.0 : 1.0;
   std::vector<double> x, y;
-  for (double v : sa.values) x.push_back(sign * v);
-  for (double v : sb.values) y.push_back(sign * v);
+  if (!signed_pair(c, first, sa, second, sb, row, x, y)) return row;
   const double margin = c.margin_rel ? *c.margin_rel * std::fabs(0.5 * (stats::mean(sa.values) + stats::mean(sb.values)))
                                      : c.margin_for(env);
   row.j["margin"] = margin;
