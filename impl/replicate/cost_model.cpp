@@ -1,12 +1,12 @@
 #include "replicate/cost_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
-#include "replicate/curve.hpp"
 
 namespace rlrepro::replicate {
 
@@ -36,14 +36,16 @@ CostModel CostModel::from_runs(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const fs::path run = entry.path();
     try {
-      if (!fs::exists(run / "config.json") || !fs::exists(run / "timing.csv")) continue;
+      // Only finished runs count: an interrupted off-policy run stopped during its random warm-up
+      // measures the simulator alone (tens of times faster than the whole run).
+      if (!fs::exists(run / "config.json") || !fs::exists(run / "final.json")) continue;
+      const auto final_json = nlohmann::json::parse(read_file(run / "final.json"));
+      if (final_json.value("status", "") != "complete") continue;
+      const double steps = final_json.value("env_steps", 0.0);
+      const double wall = final_json.value("wall_s", 0.0);
+      if (steps <= 0 || wall <= 0) continue;
       const auto config = nlohmann::json::parse(read_file(run / "config.json"));
-      const Curve timing = read_curve(run / "timing.csv");
-      if (timing.rows() == 0) continue;
-      const double steps = timing.column("env_step").back();
-      const double wall = timing.column("wall_s").back();
-      if (steps > 0 && wall > 0)
-        m.add_measurement(TrainSpec::from_json(config.at("spec")), steps / wall);
+      m.add_measurement(TrainSpec::from_json(config.at("spec")), steps / wall);
     } catch (const std::exception&) {
       continue;  // an unreadable old run only loses its measurement
     }
@@ -60,18 +62,19 @@ std::string cost_key(const TrainSpec& spec) {
 }
 }  // namespace
 
-void CostModel::add_measurement(const TrainSpec& spec, double sps) {
-  auto& s = sums_[cost_key(spec)];
-  s.first += sps;
-  s.second += 1;
-}
+void CostModel::add_measurement(const TrainSpec& spec, double sps) { rates_[cost_key(spec)].push_back(sps); }
 
-bool CostModel::measured(const TrainSpec& spec) const { return sums_.count(cost_key(spec)) > 0; }
+bool CostModel::measured(const TrainSpec& spec) const { return rates_.count(cost_key(spec)) > 0; }
 
 double CostModel::steps_per_second(const TrainSpec& spec) const {
-  const auto it = sums_.find(cost_key(spec));
-  if (it != sums_.end()) return it->second.first / it->second.second;
-  return table_steps_per_second(spec.algo);
+  const auto it = rates_.find(cost_key(spec));
+  if (it == rates_.end()) return table_steps_per_second(spec.algo);
+  // The median, so that one run slowed by a suspended machine or a parallel build does not
+  // stretch every estimate of its group.
+  std::vector<double> r = it->second;
+  std::sort(r.begin(), r.end());
+  const size_t n = r.size();
+  return n % 2 == 1 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
 }
 
 double CostModel::estimate_seconds(const TrainSpec& spec) const {

@@ -17,6 +17,7 @@
 #include "replicate/engine.hpp"
 #include "replicate/local_executor.hpp"
 #include "replicate/run_index.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 namespace rp = rlrepro::replicate;
@@ -48,13 +49,6 @@ struct Silent : rp::ExecutionObserver {
   void started(size_t) override { ++started_count; }
   void finished(size_t, const rp::JobOutcome&) override { ++finished_count; }
 };
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 rp::RunJob job(const fs::path& root, uint64_t seed) {
   rp::RunJob j;
@@ -88,7 +82,7 @@ TEST(Executor, TrainArgumentsCarryTheWholeSpec) {
 }
 
 TEST(Executor, PoolRunsSideBySideAndIsolatesCrashes) {
-  const fs::path root = temp_dir("rlrepro_exec");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_exec");
   const fs::path script = root / "fake_train.sh";
   {
     std::ofstream(script) << kScript;
@@ -138,7 +132,7 @@ TEST(Executor, PoolRunsSideBySideAndIsolatesCrashes) {
 }
 
 TEST(Executor, ARunLockedByAnotherProcessIsLeftAlone) {
-  const fs::path root = temp_dir("rlrepro_lock");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_lock");
   const fs::path script = root / "fake_train.sh";
   {
     std::ofstream(script) << kScript;
@@ -172,7 +166,7 @@ TEST(Executor, ProgressEtaScalesEstimatesByMeasuredTime) {
 }
 
 TEST(Engine, SourceDirectoryFromTheEnvironmentFirst) {
-  const fs::path fake = temp_dir("rlrepro_src");
+  const fs::path fake = rlrepro::testing::fresh_temp_dir("rlrepro_src");
   fs::create_directories(fake / "reference");
   std::ofstream(fake / "CMakeLists.txt") << "# not a real project\n";
   std::ofstream(fake / "reference" / "zeta.toml") << "";

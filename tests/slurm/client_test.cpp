@@ -13,18 +13,12 @@
 #include "replicate/slurm_executor.hpp"
 #include "replicate/slurm_status.hpp"
 #include "replicate/slurm_submission.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 namespace rp = rlrepro::replicate;
 
 namespace {
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -63,7 +57,7 @@ TEST(SlurmClient, MissingSbatchIsAOneLineErrorNamingThePath) {
 }
 
 TEST(SlurmExecutor, PreflightWithoutSbatchFailsBeforeTouchingAnything) {
-  const fs::path root = temp_dir("rlrepro_slurm_pre");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_slurm_pre");
   rp::RunJob j;
   j.label = "x";
   j.dir = root / "runs" / "abc";
@@ -83,7 +77,7 @@ TEST(SlurmExecutor, PreflightWithoutSbatchFailsBeforeTouchingAnything) {
 }
 
 TEST(SlurmSubmission, RecordRoundTripsAndKeepsEverySubmission) {
-  const fs::path root = temp_dir("rlrepro_slurm_rec");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_slurm_rec");
   const rp::SubmissionLog log(root / "slurm");
   EXPECT_TRUE(log.read().empty());
   rp::Submission a;
@@ -113,7 +107,7 @@ TEST(SlurmSubmission, RecordRoundTripsAndKeepsEverySubmission) {
 }
 
 TEST(SlurmStatus, ATaskIsJudgedBySlurmWhileListedThenByItsRunFolder) {
-  const fs::path root = temp_dir("rlrepro_slurm_status");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_slurm_status");
   const rp::SubmittedTask t{0, "sac seed 0", root / "run", root / "run" / "train.log", root / "slurm-5_0.out"};
   fs::create_directories(t.dir);
   rp::TaskState s;

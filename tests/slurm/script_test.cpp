@@ -12,18 +12,12 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "replicate/slurm_script.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 namespace rp = rlrepro::replicate;
 
 namespace {
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 int run_shell(const std::string& cmd) {
   const int status = std::system(cmd.c_str());
@@ -37,14 +31,14 @@ const char* kEcho = "#!/bin/sh\nfor a in \"$@\"; do printf '<%s>\\n' \"$a\"; don
 
 TEST(SlurmScript, ShellQuoteSurvivesTheShell) {
   for (const std::string s : {"plain", "two words", "it's", "$HOME `id` $(id) \"q\" \\ ;|&*?", "", "'", "a\nb"}) {
-    const fs::path out = temp_dir("rlrepro_quote") / "out";
+    const fs::path out = rlrepro::testing::fresh_temp_dir("rlrepro_quote") / "out";
     ASSERT_EQ(run_shell("printf '%s' " + rp::shell_quote(s) + " > " + out.string()), 0) << s;
     EXPECT_EQ(rlrepro::read_file(out), s);
   }
 }
 
 TEST(SlurmScript, EachTaskRunsItsOwnCommandAndLogsToItsRunFolder) {
-  const fs::path root = temp_dir("rlrepro_script");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_script");
   const fs::path prog = root / "echo_args.sh";
   std::ofstream(prog) << kEcho;
   fs::permissions(prog, fs::perms::owner_all);
@@ -73,7 +67,7 @@ TEST(SlurmScript, EachTaskRunsItsOwnCommandAndLogsToItsRunFolder) {
 }
 
 TEST(SlurmScript, UnwritableRunFolderAndBusyRunGiveTheirExitCodes) {
-  const fs::path root = temp_dir("rlrepro_script_err");
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_script_err");
   const fs::path prog = root / "echo_args.sh";
   std::ofstream(prog) << kEcho;
   fs::permissions(prog, fs::perms::owner_all);
