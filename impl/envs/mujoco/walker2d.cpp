@@ -1,65 +1,18 @@
-// Walker2d-v4: ENV-SPECS.md A2, B. Reward = forward + healthy - ctrl; strict health bounds.
-#include "envs/mujoco/mujoco_env.hpp"
+// Walker2d-v4: ENV-SPECS.md A2, B. The planar-walker step with the torso bounds only.
 #include "envs/mujoco/mujoco_envs.hpp"
+#include "envs/mujoco/planar_walker.hpp"
 
 namespace rlrepro {
 
 namespace {
 
-class Walker2dEnv final : public MujocoEnv {
+class Walker2dEnv final : public PlanarWalkerEnv {
  public:
   explicit Walker2dEnv(const EnvOptions& opts)
-      : MujocoEnv({"Walker2d-v4", "walker2d.xml", 4, false, 5e-3, {1, 3.0, 90.0, -10.0, 0.9}}, opts) {
-    forward_weight_ = opts.get("forward_reward_weight", 1.0);
-    ctrl_weight_ = opts.get("ctrl_cost_weight", 1e-3);
-    healthy_reward_ = opts.get("healthy_reward", 1.0);
-    terminate_ = read_flag(opts, name(), "terminate_when_unhealthy", true);
-    z_min_ = opts.get("healthy_z_range_min", 0.8);
-    z_max_ = opts.get("healthy_z_range_max", 2.0);
-    angle_min_ = opts.get("healthy_angle_range_min", -1.0);
-    angle_max_ = opts.get("healthy_angle_range_max", 1.0);
-    check_range(name(), "healthy_z_range", z_min_, z_max_);
-    check_range(name(), "healthy_angle_range", angle_min_, angle_max_);
-    exclude_x_ = read_flag(opts, name(), "exclude_current_positions_from_observation", true);
-    finish_setup(opts, exclude_x_ ? 17 : 18,
-                 {"reward_forward", "reward_ctrl", "reward_survive", "x_position", "x_velocity"});
+      : PlanarWalkerEnv({"Walker2d-v4", "walker2d.xml", 4, false, 5e-3, {1, 3.0, 90.0, -10.0, 0.9}}, opts,
+                        {0.8, 2.0, -1.0, 1.0, 17}) {
+    finish_walker_setup(opts);
   }
-
- private:
-  bool is_healthy() const {
-    const double z = data_->qpos[1], angle = data_->qpos[2];
-    return z_min_ < z && z < z_max_ && angle_min_ < angle && angle < angle_max_;  // NaN fails
-  }
-
-  void before_step() override { x_before_ = data_->qpos[0]; }
-
-  void after_step(const Vec& action, double& reward, bool& terminated) override {
-    const double x_after = data_->qpos[0];
-    const double x_velocity = (x_after - x_before_) / dt();
-    const double ctrl_cost = ctrl_weight_ * action.squaredNorm();
-    const double forward = forward_weight_ * x_velocity;
-    const bool healthy = is_healthy();
-    const double survive = (healthy || terminate_) ? healthy_reward_ : 0.0;
-    reward = (forward + survive) - ctrl_cost;
-    terminated = terminate_ && !healthy;
-    write_observation();
-    set_info(0, forward);
-    set_info(1, -ctrl_cost);
-    set_info(2, survive);
-    set_info(3, x_after);
-    set_info(4, x_velocity);
-  }
-
-  void write_observation() override {
-    int k = 0;
-    for (int i = exclude_x_ ? 1 : 0; i < model_->nq; ++i) obs_[k++] = data_->qpos[i];
-    for (int i = 0; i < model_->nv; ++i) obs_[k++] = clip_keep_nan(data_->qvel[i], -10.0, 10.0);
-  }
-
-  double forward_weight_, ctrl_weight_, healthy_reward_;
-  bool terminate_, exclude_x_;
-  double z_min_, z_max_, angle_min_, angle_max_;
-  double x_before_ = 0.0;
 };
 
 }  // namespace
