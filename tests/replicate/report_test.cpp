@@ -209,3 +209,20 @@ TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
   md = rp::render_report(ref, in);
   EXPECT_NE(md.find("margin -150.0 (one-sided)"), std::string::npos) << md;
 }
+
+TEST(ReportWriter, RuntimeSaysHowManyRunsTheLastReplicateExecuted) {
+  const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
+  rp::ReportInputs in;
+  in.claims = synthetic_claims();
+  in.runs = {{"runs", json::array({{{"group", "sac"}, {"env", "Hopper-v4"}, {"seed", 0}, {"status", "complete"},
+                                    {"wall_s", 120.0}}})},
+             {"missing_algos", json::array()}};
+  in.execution = {{"wall_s", 3725.0}, {"jobs", 2}, {"host", "vm"}, {"runs_total", 80}, {"runs_executed", 78}};
+  std::string md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("the last `rlrepro replicate` ran 78 of the 80 runs and took 1h 02m with --jobs 2 on vm"),
+            std::string::npos)
+      << md;
+  in.execution["runs_executed"] = 80;  // a replicate that ran the whole grid says only how long it took
+  md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("the last `rlrepro replicate` took 1h 02m with --jobs 2 on vm"), std::string::npos) << md;
+}
