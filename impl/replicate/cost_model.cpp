@@ -1,12 +1,12 @@
 #include "replicate/cost_model.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
+#include "stats/descriptive.hpp"
 
 namespace rlrepro::replicate {
 
@@ -71,10 +71,7 @@ double CostModel::steps_per_second(const TrainSpec& spec) const {
   if (it == rates_.end()) return table_steps_per_second(spec.algo);
   // The median, so that one run slowed by a suspended machine or a parallel build does not
   // stretch every estimate of its group.
-  std::vector<double> r = it->second;
-  std::sort(r.begin(), r.end());
-  const size_t n = r.size();
-  return n % 2 == 1 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+  return stats::median(it->second);
 }
 
 double CostModel::estimate_seconds(const TrainSpec& spec) const {
