@@ -13,17 +13,14 @@
 #include "core/error.hpp"
 #include "replicate/claim_evaluation.hpp"
 #include "replicate/reference.hpp"
+#include "tests/support/demo_reference.hpp"
 
 namespace rp = rlrepro::replicate;
 using json = nlohmann::json;
 
 namespace {
 
-const char* kHeader = R"(
-[paper]
-id = "demo"
-title = "demo"
-seed_file = "demo.txt"
+const std::string kHeader = rlrepro::testing::demo_paper_header("demo") + R"(
 [[group]]
 name = "a"
 algo = "alpha"

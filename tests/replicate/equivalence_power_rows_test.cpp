@@ -13,6 +13,7 @@
 #include "replicate/reference.hpp"
 #include "replicate/report_writer.hpp"
 #include "stats/power.hpp"
+#include "tests/support/demo_reference.hpp"
 
 namespace rp = rlrepro::replicate;
 namespace st = rlrepro::stats;
@@ -20,11 +21,7 @@ using json = nlohmann::json;
 
 namespace {
 
-const char* kHeader = R"(
-[paper]
-id = "demo"
-title = "demo"
-seed_file = "demo.txt"
+const std::string kHeader = rlrepro::testing::demo_paper_header("demo") + R"(
 [[group]]
 name = "a"
 algo = "alpha"
@@ -76,7 +73,7 @@ const std::vector<double> kB = {10.0, 11.0, 9.5, 10.5, 10.0};  // mean 10.2
 
 // a - b = 0.28 with a 90% interval of about +-0.9 against a margin of 1: inconclusive, inside the margin.
 TEST(EquivalencePowerRows, InconclusiveTostRowCarriesPowerAndSeedsNeeded) {
-  const auto ref = rp::parse_reference(std::string(kHeader) + claim("eq", "margin = 1.0"), "demo.toml", "demo");
+  const auto ref = rp::parse_reference(kHeader + claim("eq", "margin = 1.0"), "demo.toml", "demo");
   const json r = evaluate(ref, {{"a", kA}, {"b", kB}});
   const json& row = r["claims"][0]["rows"][0];
   ASSERT_EQ(row["verdict"], rp::kInconclusive);
@@ -106,7 +103,7 @@ TEST(EquivalencePowerRows, InconclusiveTostRowCarriesPowerAndSeedsNeeded) {
 // than the margin" on the negated samples, whose difference is -(mean a - mean b).
 TEST(EquivalencePowerRows, NonInferiorityRowUsesTheSignedDifference) {
   const auto ref = rp::parse_reference(
-      std::string(kHeader) + claim("ni", "test = \"noninferiority\"\ndirection = \"lower\"\nmargin = 0.2"), "demo.toml",
+      kHeader + claim("ni", "test = \"noninferiority\"\ndirection = \"lower\"\nmargin = 0.2"), "demo.toml",
       "demo");
   const json r = evaluate(ref, {{"a", kA}, {"b", kB}});
   const json& row = r["claims"][0]["rows"][0];
@@ -121,7 +118,7 @@ TEST(EquivalencePowerRows, NonInferiorityRowUsesTheSignedDifference) {
 
 TEST(EquivalencePowerRows, TostOutsideTheMarginSaysNoSeedsHelp) {
   const std::vector<double> shifted = {11.0, 12.5, 10.5, 11.5, 11.0};  // b + 1: a - b' = -0.52
-  const auto ref = rp::parse_reference(std::string(kHeader) + claim("eq", "margin = 0.5"), "demo.toml", "demo");
+  const auto ref = rp::parse_reference(kHeader + claim("eq", "margin = 0.5"), "demo.toml", "demo");
   const json r = evaluate(ref, {{"a", kA}, {"b", shifted}});
   const json& row = r["claims"][0]["rows"][0];
   ASSERT_EQ(row["verdict"], rp::kInconclusive);

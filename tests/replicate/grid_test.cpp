@@ -7,38 +7,14 @@
 #include "replicate/reference.hpp"
 #include "replicate/run_grid.hpp"
 #include "replicate/spec_hash.hpp"
+#include "tests/support/demo_reference.hpp"
 
 namespace rp = rlrepro::replicate;
 using json = nlohmann::json;
 
 namespace {
 
-const char* kFile = R"(
-[paper]
-id = "demo"
-title = "demo"
-seed_file = "demo.txt"
-
-[[group]]
-name = "a"
-algo = "alpha"
-set = { lr = 0.001 }
-source = { lr = "paper" }
-
-[[group]]
-name = "a-copy"
-algo = "alpha"
-set = { lr = 0.001 }
-source = { lr = "same as a" }
-
-[[group]]
-name = "b"
-algo = "beta"
-
-[[group]]
-name = "ghost"
-algo = "not-written-yet"
-
+const std::string kFile = rlrepro::testing::demo_paper_header("demo") + rlrepro::testing::kDemoGroups + R"(
 [budget.short]
 seeds = 3
 steps = 500
@@ -57,14 +33,6 @@ groups = ["a", "a-copy"]
 set = { start = 7 }
 source = "short only"
 )";
-
-// A registry with two algorithms whose "resolved parameters" are the overrides themselves.
-rp::RegistryView fake_registry() {
-  rp::RegistryView v;
-  v.has_algo = [](const std::string& a) { return a == "alpha" || a == "beta"; };
-  v.resolve = [](const rlrepro::TrainSpec& s) { return json{{"overrides", s.overrides}, {"default_gamma", 0.99}}; };
-  return v;
-}
 
 }  // namespace
 
@@ -132,7 +100,7 @@ TEST(SpecHash, SameSpecSameHashAndEveryFieldMatters) {
 
 TEST(RunGrid, ExpandsGroupsEnvsSeedsWithOverrides) {
   const rp::Reference ref = rp::parse_reference(kFile, "demo.toml", "demo");
-  const rp::GridPlan plan = rp::expand_grid(ref, "short", "/runs", fake_registry());
+  const rp::GridPlan plan = rp::expand_grid(ref, "short", "/runs", rlrepro::testing::demo_registry());
   // (a, a-copy, b) x (E1, E2) x 3 seeds + b x E3 x 1 seed; ghost is skipped.
   EXPECT_EQ(plan.runs.size(), 3u * 2 * 3 + 1);
   EXPECT_EQ(plan.missing_algos, std::vector<std::string>{"not-written-yet"});
@@ -164,7 +132,7 @@ TEST(RunGrid, ExpandsGroupsEnvsSeedsWithOverrides) {
 
 TEST(RunGrid, BadOverrideNamesTheGroup) {
   const rp::Reference ref = rp::parse_reference(kFile, "demo.toml", "demo");
-  rp::RegistryView v = fake_registry();
+  rp::RegistryView v = rlrepro::testing::demo_registry();
   v.resolve = [](const rlrepro::TrainSpec& s) -> json {
     for (const auto& o : s.overrides)
       if (o.rfind("start=", 0) == 0) rlrepro::fail("alpha: unknown parameter 'start'");
@@ -183,11 +151,7 @@ TEST(RunGrid, BadOverrideNamesTheGroup) {
 
 TEST(RunGrid, LiveRegistryHashesResolvedParameters) {
   // The random baseline exists in every build; an unknown --set key must be caught before running.
-  const std::string text = R"(
-[paper]
-id = "demo"
-title = "demo"
-seed_file = "demo.txt"
+  const std::string text = rlrepro::testing::demo_paper_header("demo") + R"(
 [[group]]
 name = "r"
 algo = "random"

@@ -2,8 +2,6 @@
 // final.json marked exactly for the run folders that have one.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -12,6 +10,8 @@
 #include "replicate/reference.hpp"
 #include "replicate/run_grid.hpp"
 #include "replicate/run_listing.hpp"
+#include "tests/support/demo_reference.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace rp = rlrepro::replicate;
 namespace fs = std::filesystem;
@@ -21,32 +21,7 @@ namespace {
 
 // Two blocks (the second with its own seeds and steps), a group sharing another's spec, and a group
 // whose algorithm is not registered.
-const char* kFile = R"(
-[paper]
-id = "listing"
-title = "listing"
-seed_file = "listing.txt"
-
-[[group]]
-name = "a"
-algo = "alpha"
-set = { lr = 0.001 }
-source = { lr = "paper" }
-
-[[group]]
-name = "a-copy"
-algo = "alpha"
-set = { lr = 0.001 }
-source = { lr = "same as a" }
-
-[[group]]
-name = "b"
-algo = "beta"
-
-[[group]]
-name = "ghost"
-algo = "not-written-yet"
-
+const std::string kFile = rlrepro::testing::demo_paper_header("listing") + rlrepro::testing::kDemoGroups + R"(
 [budget.short]
 seeds = 2
 steps = 500
@@ -62,12 +37,6 @@ seeds = [10, 11]
 steps = 800
 )";
 
-rp::RegistryView fake_registry() {
-  rp::RegistryView v;
-  v.has_algo = [](const std::string& a) { return a == "alpha" || a == "beta"; };
-  v.resolve = [](const rlrepro::TrainSpec& s) { return json{{"overrides", s.overrides}}; };
-  return v;
-}
 
 std::vector<std::string> lines_of(const std::string& text, bool comments) {
   std::vector<std::string> out;
@@ -80,12 +49,11 @@ std::vector<std::string> lines_of(const std::string& text, bool comments) {
 }  // namespace
 
 TEST(RunListing, EqualsTheExpandedGridAndMarksFinishedRuns) {
-  const fs::path dir = fs::temp_directory_path() / ("rlrepro_listing_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = rlrepro::testing::fresh_temp_dir("rlrepro_listing");
   fs::create_directories(dir / "runs");
   std::ofstream(dir / "listing.toml") << kFile;
   const rp::Reference ref = rp::load_reference(dir / "listing.toml");
-  const rp::GridPlan plan = rp::expand_grid(ref, "short", dir / "runs", fake_registry());
+  const rp::GridPlan plan = rp::expand_grid(ref, "short", dir / "runs", rlrepro::testing::demo_registry());
   // 3 groups x 2 envs x 2 seeds + b on E3 x 2 seeds; ghost is skipped.
   ASSERT_EQ(plan.runs.size(), 14u);
 
