@@ -9,6 +9,7 @@
 #include "core/build_info.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/rng.hpp"
 #include "replicate/one_sample.hpp"
 #include "replicate/spec_hash.hpp"
@@ -240,7 +241,7 @@ Row value_row(const Reference& ref, const Claim& c, const std::string& env, cons
   const double value = c.values.at(env);
   Row row;
   row.j = {{"env", env},
-           {"label", cat(c.group, " = ", value, " (", c.value_label, ")")},
+           {"label", cat(c.group, " = ", number_text(value), " (", c.value_label, ")")},
            {"sample", sample_json(ref, c.id, c.group, env, s)},
            {"value", value},
            {"value_label", c.value_label},
@@ -270,7 +271,7 @@ Row threshold_row(const Reference& ref, const Claim& c, const std::string& env, 
   const GroupSample s = source(c.group, env, m);
   Row row;
   row.j = {{"env", env},
-           {"label", cat(c.group, " ", c.op, " ", c.bound)},
+           {"label", cat(c.group, " ", c.op, " ", number_text(c.bound))},
            {"sample", sample_json(ref, c.id, c.group, env, s)},
            {"bound", c.bound},
            {"op", c.op},

@@ -1,7 +1,6 @@
 #include "replicate/reference.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <regex>
 #include <set>
 
@@ -9,17 +8,11 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace rlrepro::replicate {
 
 namespace {
-
-// Shortest text that parses back to the same double (so --set values stay readable).
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // Reads one TOML table, remembering which keys were read so that unknown keys (typos) are errors.
 // Every message is "file:line: path.key: what".

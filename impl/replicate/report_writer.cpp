@@ -286,6 +286,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
        << " power at the strictest Holm level):\n\n";
     for (const auto& n : notes) md << "- " << n << "\n";
   }
+  // A verdict means only as much as the reading of the claim it tests, so the reading is shown.
+  bool any_reading = false;
+  for (const auto& cl : c["claims"])
+    if (cl.contains("note")) {
+      if (!any_reading) md << "\nHow each claim was made precise (`note` in `reference/" << ref.id << ".toml`):\n\n";
+      any_reading = true;
+      md << "- " << cl.value("id", "") << ": " << cl.value("note", "") << "\n";
+    }
 
   // Figures.
   md << "\n## Figures\n\n";

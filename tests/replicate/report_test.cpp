@@ -69,7 +69,7 @@ json synthetic_claims() {
               {"reason", "claimed direction significant"}};
   json c1 = {{"id", "sac-beats-td3"}, {"says", "SAC beats TD3 on Hopper."}, {"where", "Fig. 2"}, {"kind", "compare"},
              {"metric", "final_return"}, {"verdict", "reproduced"}, {"reason", "1 of 1 rows reproduced"},
-             {"decidable", true}, {"rows", json::array({row})}};
+             {"decidable", true}, {"rows", json::array({row})}, {"note", "'beats' read as a higher final return"}};
   json c2 = {{"id", "torcs"}, {"says", "Wins on Torcs."}, {"where", "Fig. 3"}, {"kind", "compare"},
              {"verdict", "not evaluated: no simulator"}, {"reason", "no simulator"}, {"decidable", false},
              {"rows", json::array()}};
@@ -105,6 +105,9 @@ TEST(ReportWriter, ClaimTableHoldsTheMeasuredRows) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("make replicate PAPER=demo BUDGET=short"), std::string::npos);
+  // The claim's reading is listed; the claim without one is not.
+  EXPECT_NE(md.find("- sac-beats-td3: 'beats' read as a higher final return\n"), std::string::npos) << md;
+  EXPECT_EQ(md.find("- torcs:"), std::string::npos) << md;
 }
 
 TEST(ReportWriter, NothingMeasuredMeansNoNumbers) {

@@ -251,11 +251,13 @@ budgets = ["short"])");
 metric = "final_return"
 envs = ["E"]
 group = "good"
-values = { E = 150.0 }
+values = { E = 4999.2 }
 budgets = ["short"])");
   const json r = evaluate(inside + outside);
   EXPECT_EQ(claim_of(r, "inside")["verdict"], rp::kReproduced);
   EXPECT_EQ(claim_of(r, "outside")["verdict"], rp::kNotReproduced);
+  // The paper's number is shown as written, not as its 17-digit binary neighbour 4999.1999999999998.
+  EXPECT_EQ(claim_of(r, "outside")["rows"][0]["label"], "good = 4999.2 (the paper)");
   const json& s = claim_of(r, "inside")["rows"][0]["sample"];
   // The 95% t-interval by hand: mean 101, sd sqrt(5), t_{0.975,4}.
   const double half = boost::math::quantile(boost::math::students_t(4), 0.975) * std::sqrt(5.0) / std::sqrt(5.0);
@@ -269,7 +271,7 @@ metric = "final_return"
 envs = ["E"]
 group = "bad"
 op = ">"
-bound = 20.0
+bound = 20.3
 budgets = ["short"])");
   const std::string below = claim("below", R"(kind = "threshold"
 metric = "final_return"
@@ -282,6 +284,7 @@ budgets = ["short"])");
   const std::string lower = compare("lower", "bad", "good", "direction = \"lower\"\nbudgets = [\"short\"]");
   const json r = evaluate(above + below + lower);
   EXPECT_EQ(claim_of(r, "above")["verdict"], rp::kReproduced);
+  EXPECT_EQ(claim_of(r, "above")["rows"][0]["label"], "bad > 20.3");
   EXPECT_EQ(claim_of(r, "below")["verdict"], rp::kNotReproduced);
   EXPECT_EQ(claim_of(r, "lower")["verdict"], rp::kReproduced);
 }
