@@ -17,13 +17,14 @@ double table_steps_per_second(const std::string& algo) {
   // update at 256-256 / batch 256 runs near 200 updates/s; PPO about 10x cheaper per step; the
   // random baseline is bound by the simulator). Measured here: spac on InvertedPendulum-v4, 20k
   // steps, 256-256: 218 steps/s on an idle core, 99 beside a parallel build; spac-mixture on the
-  // multi-goal worlds (100-100, 6k steps): 300-1100 steps/s. Algorithms not listed count as
-  // off-policy at 256-256.
+  // multi-goal worlds (100-100, 6k steps): 300-1100 steps/s; the DQN family on MinAtar Breakout and
+  // Pong with d3qn-sac-per's settings (16 3x3 filters, FC 128, one update per 4 steps, budget_scale
+  // 0.1), 30k steps: 4700-6000 steps/s. Algorithms not listed count as off-policy at 256-256.
   static const std::map<std::string, double> table = {
       {"random", 20000.0}, {"ppo", 2000.0},     {"sac", 180.0},     {"sac-v1", 150.0}, {"spac", 200.0},
       {"spac-mixture", 500.0},
-      {"eac", 90.0},       {"td3", 280.0},      {"ddpg", 250.0},    {"dqn", 400.0},    {"ddqn", 400.0},
-      {"dueling", 380.0},  {"d3qn", 380.0},
+      {"eac", 90.0},       {"td3", 280.0},      {"ddpg", 250.0},    {"dqn", 5000.0},   {"ddqn", 5000.0},
+      {"dueling", 4800.0}, {"d3qn", 4800.0},
   };
   const auto it = table.find(algo);
   return it == table.end() ? 180.0 : it->second;
