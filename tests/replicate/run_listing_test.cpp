@@ -37,7 +37,6 @@ seeds = [10, 11]
 steps = 800
 )";
 
-
 std::vector<std::string> lines_of(const std::string& text, bool comments) {
   std::vector<std::string> out;
   std::istringstream in(text);
