@@ -1,1 +1,1 @@
-rlrepro_gtest(learning_eac LIBS rlrepro_algos LABELS learning TIMEOUT 1800)
+rlrepro_gtest(learning_eac LIBS rlrepro_train LABELS learning TIMEOUT 1800)

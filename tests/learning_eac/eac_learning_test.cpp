@@ -12,32 +12,24 @@
 
 #include <gtest/gtest.h>
 
-#include "algos/eac/eac_agent.hpp"
-#include "core/cpu_cache.hpp"
-#include "envs/registry.hpp"
 #include "tests/support/learning_loop.hpp"
 
-namespace rlrepro::algos {
+namespace rlrepro {
 namespace {
 
-int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed, int64_t max_steps, double threshold) {
-  configure_eigen_caches();
+int64_t steps_to_reach(const std::string& env_name, uint64_t seed, int64_t max_steps, double threshold) {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  auto env = make_env(env_name);
-  auto eval_env = make_env(env_name);
-  auto agent = make_eac_agent(s, env->observation_space(), env->action_space(), seed);
-  const auto names = agent->diagnostic_names();
-  const int64_t reached = testing::train_until(
-      *agent, *env, *eval_env, seed, max_steps, 10, [&](int64_t step, const testing::Evaluation& e, Diagnostics& diag) {
+  const int64_t reached =
+      testing::train_until(testing::learning_spec("eac", env_name, seed, max_steps, 10, {}), [&](const EvaluationRecord& e) {
         std::printf("%s seed %llu step %lld (%.0f s): eval return %.1f", env_name.c_str(), (unsigned long long)seed,
-                    (long long)step, seconds(), e.mean_return);
-        for (size_t i = 0; i < names.size(); ++i) std::printf(" %s %.4g", names[i].c_str(), diag.mean(int(i)));
+                    (long long)e.step, seconds(), e.eval.mean);
+        for (size_t i = 0; i < e.diagnostic_names.size(); ++i)
+          std::printf(" %s %.4g", e.diagnostic_names[i].c_str(), e.diagnostics[i]);
         std::printf("\n");
         std::fflush(stdout);
-        diag.reset();
-        return e.mean_return >= threshold;
+        return e.eval.mean >= threshold;
       });
   std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
               reached > 0 ? "threshold met" : "threshold NOT met", (long long)(reached > 0 ? reached : max_steps),
@@ -46,7 +38,7 @@ int64_t steps_to_reach(const std::string& env_name, EacSettings s, uint64_t seed
 }
 
 void expect_inverted_pendulum_reaches_900(uint64_t seed) {
-  const int64_t reached = steps_to_reach("InvertedPendulum-v4", EacSettings{}, seed, 30000, 900.0);
+  const int64_t reached = steps_to_reach("InvertedPendulum-v4", seed, 30000, 900.0);
   EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached 900 within 30,000 steps";
 }
 
@@ -55,4 +47,4 @@ TEST(EacLearning, InvertedPendulumSeed1) { expect_inverted_pendulum_reaches_900(
 TEST(EacLearning, InvertedPendulumSeed2) { expect_inverted_pendulum_reaches_900(2); }
 
 }  // namespace
-}  // namespace rlrepro::algos
+}  // namespace rlrepro

@@ -1,1 +1,1 @@
-rlrepro_gtest(learning_sac LIBS rlrepro_algos LABELS learning TIMEOUT 600)
+rlrepro_gtest(learning_sac LIBS rlrepro_train LABELS learning TIMEOUT 600)

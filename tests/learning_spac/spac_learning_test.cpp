@@ -6,6 +6,7 @@
 //     steps (5,000 random start steps, as SAC's learning test).
 // Every other hyperparameter is the registered default (SAC's where the paper is silent, alpha 0.2).
 // Evaluation every 1,000 steps; the test stops at the first evaluation that meets the threshold.
+// The runs are those of `rlrepro train` with the same settings (tests/support/learning_loop.hpp).
 // Three seeds (0, 1, 2) per task, each its own TEST so ctest -j runs them side by side; each must
 // pass on its own (no best-of). Each test prints its wall and CPU time (neither is asserted).
 #include <chrono>
@@ -14,58 +15,41 @@
 
 #include <gtest/gtest.h>
 
-#include "algos/spac/spac_agent.hpp"
-#include "core/cpu_cache.hpp"
-#include "envs/registry.hpp"
 #include "tests/support/learning_loop.hpp"
 
-namespace rlrepro::algos {
+namespace rlrepro {
 namespace {
 
 // The env step of the first evaluation that `good` accepts, or -1.
 template <typename Good>
-int64_t steps_to(const std::string& env_name, const SpacSettings& s, uint64_t seed, int64_t max_steps, int episodes,
-                 Good good) {
-  configure_eigen_caches();
+int64_t steps_to(const TrainSpec& spec, Good good) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  auto env = make_env(env_name);
-  auto eval_env = make_env(env_name);
-  auto agent = make_spac_agent(s, env->observation_space(), env->action_space(), seed);
-  const int64_t reached = testing::train_until(
-      *agent, *env, *eval_env, seed, max_steps, episodes,
-      [&](int64_t step, const testing::Evaluation& e, Diagnostics& diag) {
-        std::printf("%s seed %llu step %lld: eval return %.1f, terminated (MultiGoal: goal) %.0f%%, E_pi[pi] %.3g, std %.3g\n",
-                    env_name.c_str(), (unsigned long long)seed, (long long)step, e.mean_return,
-                    100 * e.terminated_fraction, diag.mean(diag.index("pi_sq_mean")),
-                    diag.mean(diag.index("policy_std")));
-        std::fflush(stdout);
-        diag.reset();
-        return good(e);
-      });
+  const int64_t reached = testing::train_until(spec, [&](const EvaluationRecord& e) {
+    std::printf("%s seed %llu step %lld: eval return %.1f, terminated (MultiGoal: goal) %.0f%%, E_pi[pi] %.3g, std %.3g\n",
+                spec.env.c_str(), (unsigned long long)spec.seed, (long long)e.step, e.eval.mean,
+                100 * e.eval.terminated_fraction, e.diagnostic("pi_sq_mean"), e.diagnostic("policy_std"));
+    std::fflush(stdout);
+    return good(e.eval);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", env_name.c_str(), (unsigned long long)seed,
-              reached > 0 ? "threshold met" : "threshold NOT met", (long long)(reached > 0 ? reached : max_steps), wall, cpu);
+  std::printf("%s seed %llu: %s at step %lld; wall %.1f s, CPU %.1f s\n", spec.env.c_str(),
+              (unsigned long long)spec.seed, reached > 0 ? "threshold met" : "threshold NOT met",
+              (long long)(reached > 0 ? reached : spec.steps), wall, cpu);
   return reached;
 }
 
 void expect_multigoal_reaches_goals(uint64_t seed) {
-  SpacSettings s;
-  s.policy = "mixture";
-  s.components = 4;
-  s.hidden = {100, 100};
-  s.start_steps = 1000;
-  const int64_t reached =
-      steps_to("MultiGoal-v0", s, seed, 10000, 20, [](const testing::Evaluation& e) { return e.terminated_fraction >= 0.8; });
+  // spac-mixture: 4 Gaussians and 100-100 networks, the paper's multi-goal setting
+  const TrainSpec spec = testing::learning_spec("spac-mixture", "MultiGoal-v0", seed, 10000, 20, {"start_steps=1000"});
+  const int64_t reached = steps_to(spec, [](const EvalStats& e) { return e.terminated_fraction >= 0.8; });
   EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached a goal in 80% of episodes within 10,000 steps";
 }
 
 void expect_inverted_pendulum_reaches_950(uint64_t seed) {
-  SpacSettings s;
-  s.start_steps = 5000;
-  const int64_t reached =
-      steps_to("InvertedPendulum-v4", s, seed, 30000, 10, [](const testing::Evaluation& e) { return e.mean_return >= 950; });
+  const TrainSpec spec = testing::learning_spec("spac", "InvertedPendulum-v4", seed, 30000, 10, {"start_steps=5000"});
+  const int64_t reached = steps_to(spec, [](const EvalStats& e) { return e.mean >= 950; });
   EXPECT_GT(reached, 0) << "seed " << seed << ": no evaluation reached 950 within 30,000 steps";
 }
 
@@ -77,4 +61,4 @@ TEST(SpacLearning, InvertedPendulumSeed1) { expect_inverted_pendulum_reaches_950
 TEST(SpacLearning, InvertedPendulumSeed2) { expect_inverted_pendulum_reaches_950(2); }
 
 }  // namespace
-}  // namespace rlrepro::algos
+}  // namespace rlrepro

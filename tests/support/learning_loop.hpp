@@ -1,65 +1,42 @@
 #pragma once
-// The learning tests' training loop, in impl/train/trainer.cpp's order (uniform random actions for
-// the agent's random start, then act, observe, update, reset at episode ends), with deterministic
-// evaluation episodes on a separate env every 1,000 steps. The tests keep their own thresholds,
-// schedules and printing in the callback.
+// The learning tests' driver of the real training loop (impl/train/training_loop.hpp, the one
+// `rlrepro train` runs): same streams, schedule and evaluation as a run of the same spec, so a test
+// that passes is a statement about `rlrepro train`. It only adds the stop at the first evaluation
+// that meets the test's threshold ("within N steps"), which keeps the tests short.
 #include <cstdint>
 
-#include "algos/agent.hpp"
-#include "core/rng.hpp"
-#include "envs/env.hpp"
+#include "core/cpu_cache.hpp"
+#include "train/training_loop.hpp"
 
 namespace rlrepro::testing {
 
-struct Evaluation {
-  double mean_return = 0, terminated_fraction = 0;
-};
-
-// Mean return and fraction of terminated (not truncated) episodes over `episodes` deterministic
-// episodes; episode k starts from reset(seed * 1000 + k), so every evaluation sees the same starts.
-inline Evaluation evaluate_deterministic(Agent& agent, Env& env, uint64_t seed, int episodes) {
-  Evaluation e;
-  Vec action;
-  for (int k = 0; k < episodes; ++k) {
-    Vec obs = env.reset(seed * 1000 + k);
-    while (true) {
-      agent.act(obs, action, false);
-      const StepResult r = env.step(action);
-      e.mean_return += r.reward;
-      if (r.terminated) e.terminated_fraction += 1;
-      if (r.terminated || r.truncated) break;
-      obs = r.obs;
-    }
-  }
-  e.mean_return /= episodes;
-  e.terminated_fraction /= episodes;
-  return e;
-}
-
-// Trains `agent` on `env` for at most max_steps env steps (exploration stream Rng(seed, 2), first
-// reset with `seed`). After every 1,000th step it evaluates on eval_env (seeds from seed + 17) and
-// calls done(step, evaluation, diag); the diagnostics hold the updates since the callback last
-// reset them. Returns the first step at which done returned true, or -1.
+// Runs spec until its last step; after each evaluation past step 0 calls done(record) and returns
+// that evaluation's step as soon as done returns true. Returns -1 when none did.
 template <typename Done>
-int64_t train_until(Agent& agent, Env& env, Env& eval_env, uint64_t seed, int64_t max_steps, int episodes,
-                    Done done) {
-  Diagnostics diag(agent.diagnostic_names());
-  Rng explore(seed, 2);
-  Vec obs = env.reset(seed), action(env.action_space().flat_dim());
-  for (int64_t step = 1; step <= max_steps; ++step) {
-    if (step - 1 < agent.random_start_steps()) {
-      for (int i = 0; i < action.size(); ++i)
-        action[i] = explore.uniform(env.action_space().low[i], env.action_space().high[i]);
-    } else {
-      agent.act(obs, action, true);
-    }
-    const StepResult r = env.step(action);
-    agent.observe({obs, action, r.reward, r.obs, r.terminated, r.truncated});
-    agent.update(step, diag);
-    obs = (r.terminated || r.truncated) ? env.reset() : r.obs;
-    if (step % 1000 == 0 && done(step, evaluate_deterministic(agent, eval_env, seed + 17, episodes), diag)) return step;
+int64_t train_until(const TrainSpec& spec, Done done) {
+  configure_eigen_caches();
+  validate_train_spec(spec);
+  TrainingLoop loop(spec);
+  if (loop.evaluation_due()) loop.evaluate();  // the untrained agent's, as train() records it
+  while (!loop.finished()) {
+    loop.step_once();
+    if (loop.evaluation_due() && done(loop.evaluate())) return loop.step();
   }
   return -1;
+}
+
+// A spec with the learning tests' schedule: an evaluation of `episodes` episodes every 1,000 steps.
+inline TrainSpec learning_spec(const std::string& algo, const std::string& env, uint64_t seed, int64_t max_steps,
+                               int episodes, std::vector<std::string> overrides) {
+  TrainSpec s;
+  s.algo = algo;
+  s.env = env;
+  s.seed = seed;
+  s.steps = max_steps;
+  s.eval_every = 1000;
+  s.eval_episodes = episodes;
+  s.overrides = std::move(overrides);
+  return s;
 }
 
 }  // namespace rlrepro::testing
