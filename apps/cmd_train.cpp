@@ -3,6 +3,7 @@
 
 #include "command_registry.hpp"
 #include "replicate/engine.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
 #include "train/trainer.hpp"
@@ -11,6 +12,7 @@ namespace {
 
 struct TrainArgs {
   rlrepro::TrainSpec spec;
+  std::string spec_file;
   std::string out;
   bool resume = false;
   bool quiet = false;
@@ -40,18 +42,28 @@ std::map<std::string, double> parse_env_options(const std::vector<std::string>& 
 rlrepro::cli::CommandRegistrar reg("", 20, [](CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   auto* cmd = app.add_subcommand("train", "Train one agent on one environment into a run folder");
-  cmd->add_option("--algo", a->spec.algo, "Algorithm name")->required();
-  cmd->add_option("--env", a->spec.env, "Environment name (rlrepro env list)")->required();
-  cmd->add_option("--seed", a->spec.seed, "Run seed")->default_val(0);
-  cmd->add_option("--steps", a->spec.steps, "Environment steps")->default_val(100000);
+  // The spec's fields and their defaults are TrainSpec's (train/trainer.hpp); --spec reads the
+  // whole spec from a JSON file instead, as the executors hand it to their runs.
+  const rlrepro::TrainSpec defaults;
+  auto* spec_file = cmd->add_option("--spec", a->spec_file,
+                                    "JSON file of the whole spec (the fields of config.json's \"spec\"; algo and env "
+                                    "required, the rest default); excludes the spec's own options")
+                        ->check(CLI::ExistingFile);
+  std::vector<CLI::Option*> spec_options = {
+      cmd->add_option("--algo", a->spec.algo, "Algorithm name"),
+      cmd->add_option("--env", a->spec.env, "Environment name (rlrepro env list)"),
+      cmd->add_option("--seed", a->spec.seed, "Run seed")->default_val(defaults.seed),
+      cmd->add_option("--steps", a->spec.steps, "Environment steps")->default_val(defaults.steps),
+      cmd->add_option("--eval-every", a->spec.eval_every, "Evaluate every K env steps")->default_val(defaults.eval_every),
+      cmd->add_option("--eval-episodes", a->spec.eval_episodes, "Deterministic episodes per evaluation")
+          ->default_val(defaults.eval_episodes),
+      cmd->add_option("--checkpoint-every", a->spec.checkpoint_every, "Checkpoint every M env steps (0: never)")
+          ->default_val(defaults.checkpoint_every),
+      cmd->add_option("--config", a->spec.config_file, "TOML file of algorithm parameters")->check(CLI::ExistingFile),
+      cmd->add_option("--set", a->spec.overrides, "Algorithm parameter key=value (repeatable)"),
+      cmd->add_option("--env-opt", a->env_opts, "Environment option key=value (repeatable)")};
+  for (auto* o : spec_options) spec_file->excludes(o);
   cmd->add_option("--out", a->out, "Run folder")->required();
-  cmd->add_option("--eval-every", a->spec.eval_every, "Evaluate every K env steps")->default_val(10000);
-  cmd->add_option("--eval-episodes", a->spec.eval_episodes, "Deterministic episodes per evaluation")->default_val(10);
-  cmd->add_option("--checkpoint-every", a->spec.checkpoint_every, "Checkpoint every M env steps (0: never)")
-      ->default_val(0);
-  cmd->add_option("--config", a->spec.config_file, "TOML file of algorithm parameters")->check(CLI::ExistingFile);
-  cmd->add_option("--set", a->spec.overrides, "Algorithm parameter key=value (repeatable)");
-  cmd->add_option("--env-opt", a->env_opts, "Environment option key=value (repeatable)");
   cmd->add_flag("--resume", a->resume, "Continue from the folder's checkpoint (no-op when complete)");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_flag("--save-agent", a->save_agent, "Keep the final agent in agent.bin (for env render --policy)");
@@ -61,7 +73,19 @@ rlrepro::cli::CommandRegistrar reg("", 20, [](CLI::App& app) {
                   "Testing aid: stop like a killed run right after the checkpoint at this step")
       ->group("");
   cmd->callback([a] {
-    a->spec.env_options = parse_env_options(a->env_opts);
+    if (!a->spec_file.empty()) {
+      const std::string text = rlrepro::read_file(a->spec_file);
+      try {
+        a->spec = rlrepro::TrainSpec::from_json(nlohmann::json::parse(text));
+      } catch (const nlohmann::json::exception& e) {
+        rlrepro::fail(a->spec_file, ": not JSON: ", e.what());
+      } catch (const rlrepro::Error& e) {
+        rlrepro::fail(a->spec_file, ": ", e.what());
+      }
+    } else {
+      if (a->spec.algo.empty() || a->spec.env.empty()) rlrepro::fail("train: give --algo and --env, or --spec FILE");
+      a->spec.env_options = parse_env_options(a->env_opts);
+    }
     rlrepro::TrainOptions opt;
     opt.resume = a->resume;
     opt.progress = a->quiet ? rlrepro::ProgressMode::Quiet : rlrepro::ProgressMode::Auto;

@@ -15,12 +15,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-std::string shortest(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string tail_of(const fs::path& file, size_t bytes) {
   try {
     const std::string s = read_file(file);
@@ -31,33 +25,15 @@ std::string tail_of(const fs::path& file, size_t bytes) {
 }
 }  // namespace
 
+fs::path spec_file_of(const RunJob& job) { return job.dir / kSpecFile; }
+
+void write_spec_file(const RunJob& job) {
+  fs::create_directories(job.dir);
+  write_file_atomic(spec_file_of(job), job.spec.to_json().dump(2) + "\n");
+}
+
 std::vector<std::string> train_arguments(const RunJob& job) {
-  const TrainSpec& s = job.spec;
-  std::vector<std::string> a = {"train",
-                                "--algo", s.algo,
-                                "--env", s.env,
-                                "--seed", std::to_string(s.seed),
-                                "--steps", std::to_string(s.steps),
-                                "--eval-every", std::to_string(s.eval_every),
-                                "--eval-episodes", std::to_string(s.eval_episodes),
-                                "--checkpoint-every", std::to_string(s.checkpoint_every),
-                                "--out", job.dir.string()};
-  if (!s.config_file.empty()) {
-    a.push_back("--config");
-    a.push_back(s.config_file);
-  }
-  for (const auto& o : s.overrides) {
-    a.push_back("--set");
-    a.push_back(o);
-  }
-  // %.17g round-trips, so the child's spec (and config.json) equals the one that was hashed.
-  for (const auto& [k, v] : s.env_options) {
-    a.push_back("--env-opt");
-    a.push_back(k + "=" + shortest(v));
-  }
-  a.push_back("--resume");
-  a.push_back("--quiet");
-  return a;
+  return {"train", "--spec", spec_file_of(job).string(), "--out", job.dir.string(), "--resume", "--quiet"};
 }
 
 JobOutcome collect_outcome(const RunJob& job, int wait_status, double wall_s) {

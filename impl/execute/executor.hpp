@@ -1,6 +1,7 @@
 #pragma once
 // Executors run train specs; the engine only hands them jobs and hears back outcomes. Every job is
-// the single-run entry point `rlrepro train ... --resume --quiet` (train_arguments), so a local
+// the single-run entry point `rlrepro train --spec DIR/spec.json --out DIR --resume --quiet`
+// (write_spec_file, train_arguments), so a local
 // process pool and a cluster executor (Slurm: one array task per job) run exactly the same thing,
 // a crash takes down only its own run, and an interrupted run continues from its checkpoint.
 #include <filesystem>
@@ -32,7 +33,13 @@ struct JobOutcome {
   double wall_s = 0.0;  // wall clock of this attempt
 };
 
-// Arguments after the program name: train --algo A --env E ... --out DIR --resume --quiet.
+// The job's spec as one JSON file in its run folder (TrainSpec::to_json, the fields that config.json
+// records and the run's hash covers); written before every launch, so a child process and a
+// Slurm task read exactly the spec the engine planned and no field is spelt out twice.
+inline constexpr const char* kSpecFile = "spec.json";
+std::filesystem::path spec_file_of(const RunJob& job);
+void write_spec_file(const RunJob& job);
+// Arguments after the program name: train --spec DIR/spec.json --out DIR --resume --quiet.
 std::vector<std::string> train_arguments(const RunJob& job);
 
 class ExecutionObserver {

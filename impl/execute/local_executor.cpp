@@ -95,6 +95,15 @@ std::vector<JobOutcome> LocalExecutor::run_all(const std::vector<RunJob>& jobs, 
         observer.finished(i, outcomes[i]);
         continue;
       }
+      try {
+        write_spec_file(jobs[i]);
+      } catch (const IoError& e) {
+        ::close(lock_fd);
+        observer.started(i);
+        outcomes[i] = {"io-error", cat("could not write its spec file: ", e.what()), 0.0};
+        observer.finished(i, outcomes[i]);
+        continue;
+      }
       Running r{i, clock::now(), {}, lock_fd};
       r.launch.args = train_arguments(jobs[i]);
       r.launch.log = (jobs[i].dir / "train.log").string();

@@ -140,6 +140,7 @@ std::vector<JobOutcome> SlurmExecutor::run_all(const std::vector<RunJob>& jobs, 
   if (!to_submit.empty()) {
     std::vector<ArrayTask> tasks;
     for (size_t i : to_submit) {
+      write_spec_file(jobs[i]);
       std::vector<std::string> argv = {program_.string()};
       for (auto& a : train_arguments(jobs[i])) argv.push_back(std::move(a));
       argv.push_back("--stop-on-usr1");  // the time-limit warning of sbatch --signal (SbatchOptions)

@@ -25,17 +25,19 @@ using json = nlohmann::json;
 
 namespace {
 
-// Writes final.json (and a curve) for --seed 0/1, crashes without one for --seed 2, and records
-// start and end times so the test can see two jobs overlap.
+// Writes final.json (and a curve) for seeds 0/1, crashes without one for seed 2 (read from the
+// --spec file the executor wrote), and records start and end times so the test can see two jobs
+// overlap.
 const char* kScript = R"(#!/bin/sh
-out=""; seed=""
+out=""; spec=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift;;
-    --seed) seed="$2"; shift;;
+    --spec) spec="$2"; shift;;
   esac
   shift
 done
+seed=$(sed -n 's/^ *"seed": \([0-9]*\).*/\1/p' "$spec")
 date +%s%N > "$out/start"
 sleep 0.3
 if [ "$seed" = "2" ]; then echo "boom: simulated crash" >&2; exit 9; fi
@@ -67,18 +69,21 @@ long long read_ns(const fs::path& p) { return std::stoll(rlrepro::read_file(p));
 
 }  // namespace
 
-TEST(Executor, TrainArgumentsCarryTheWholeSpec) {
-  const auto args = rp::train_arguments(job("/r", 3));
-  const std::string all = [&] {
-    std::string s;
-    for (const auto& a : args) s += a + " ";
-    return s;
-  }();
-  EXPECT_EQ(args.front(), "train");
-  for (const char* part : {"--algo random", "--env Pendulum-v1", "--seed 3", "--steps 10", "--eval-every 10000",
-                           "--eval-episodes 10", "--checkpoint-every 0", "--out /r/run3", "--set hidden=4,4",
-                           "--env-opt g=9.8100000000000005", "--resume", "--quiet"})
-    EXPECT_NE(all.find(part), std::string::npos) << part << " in " << all;
+TEST(Executor, TheChildReadsTheWholeSpecFromOneFileInItsRunFolder) {
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_exec_spec");
+  const rp::RunJob j = job(root, 3);
+  const std::vector<std::string> expected = {"train", "--spec", (j.dir / "spec.json").string(), "--out", j.dir.string(),
+                                             "--resume", "--quiet"};
+  EXPECT_EQ(rp::train_arguments(j), expected);
+  rp::write_spec_file(j);
+  // The file is the spec, every field (env options at full precision): reading it back gives the
+  // spec the engine hashed.
+  const json written = json::parse(rlrepro::read_file(j.dir / "spec.json"));
+  EXPECT_EQ(written, j.spec.to_json());
+  const rlrepro::TrainSpec back = rlrepro::TrainSpec::from_json(written);
+  EXPECT_EQ(back.to_json(), j.spec.to_json());
+  EXPECT_EQ(back.env_options.at("g"), 9.81);
+  EXPECT_EQ(back.overrides, std::vector<std::string>{"hidden=4,4"});
 }
 
 TEST(Executor, PoolRunsSideBySideAndIsolatesCrashes) {

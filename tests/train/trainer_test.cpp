@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "train/training_loop.hpp"
 
 namespace rlrepro {
 namespace {
@@ -138,6 +139,70 @@ TEST(Trainer, BadSpecsNameTheProblem) {
   s = small_spec();
   s.overrides = {"lr=0.1"};  // the random agent has no parameters
   EXPECT_THROW(train(s, fresh_dir("bad_key"), quiet()), Error);
+}
+
+// The one reader of spec files (`rlrepro train --spec`, the executors' spec.json): algo and env
+// required, every other field TrainSpec's default, and a misspelt field an error, never a default.
+TEST(Trainer, ASpecFileNamesItsUnknownMissingOrMistypedField) {
+  const TrainSpec minimal = TrainSpec::from_json(nlohmann::json{{"algo", "random"}, {"env", "Pendulum-v1"}});
+  EXPECT_EQ(minimal.to_json(), [] {
+    TrainSpec d;
+    d.algo = "random";
+    d.env = "Pendulum-v1";
+    return d.to_json();
+  }());
+  EXPECT_EQ(TrainSpec::from_json(small_spec().to_json()).to_json(), small_spec().to_json());
+  auto error_of = [](const nlohmann::json& j) {
+    try {
+      TrainSpec::from_json(j);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"eval_evry", 5}}).find("unknown field 'eval_evry'"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"env", "Pendulum-v1"}}).find("'algo' is required"), std::string::npos);
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"steps", "many"}}).find("'steps' has the wrong type"),
+            std::string::npos);
+  EXPECT_NE(error_of(nlohmann::json::array()).find("JSON object"), std::string::npos);
+}
+
+// train() is file I/O around the loop component: driving the component by hand gives the curve's
+// evaluation returns, at the schedule's steps (0, every eval_every, and the last step when it is
+// not a multiple: 0, 1000, 2000, 2500 here).
+TEST(Trainer, TheLoopComponentEvaluatesOnTheScheduleThatTrainRecords) {
+  TrainSpec s = small_spec();
+  s.steps = 2500;
+  const fs::path dir = fresh_dir("component");
+  ASSERT_EQ(train(s, dir, quiet()).status, "complete");
+  std::vector<std::string> rows = lines(dir / "curve.csv");
+  rows.erase(rows.begin());
+
+  TrainingLoop loop(s);
+  std::vector<int64_t> steps;
+  std::vector<double> means;
+  auto evaluate = [&] {
+    const EvaluationRecord r = loop.evaluate();
+    steps.push_back(r.step);
+    means.push_back(r.eval.mean);
+    EXPECT_FALSE(loop.evaluation_due());
+  };
+  ASSERT_TRUE(loop.evaluation_due());
+  evaluate();
+  while (!loop.finished()) {
+    loop.step_once();
+    if (loop.evaluation_due()) evaluate();
+  }
+  EXPECT_EQ(steps, (std::vector<int64_t>{0, 1000, 2000, 2500}));
+  ASSERT_EQ(rows.size(), means.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const std::string step = rows[i].substr(0, rows[i].find(','));
+    const size_t a = rows[i].find(',') + 1;
+    EXPECT_EQ(step, std::to_string(steps[i]));
+    EXPECT_EQ(std::stod(rows[i].substr(a, rows[i].find(',', a) - a)), means[i]) << rows[i];
+  }
+  EXPECT_EQ(loop.evaluations(), 4);
 }
 
 }  // namespace
