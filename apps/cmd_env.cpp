@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/image.hpp"
+#include "core/number_text.hpp"
 #include "core/rng.hpp"
 #include "envs/env_server.hpp"
 #include "envs/multigoal/multigoal.hpp"
@@ -29,11 +30,7 @@ using rlrepro::EnvOptions;
 using rlrepro::fail;
 using rlrepro::Vec;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return rlrepro::number_text_17g(v); }
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");
@@ -101,14 +98,10 @@ std::string space_text(const rlrepro::Space& s) {
   return out.str();
 }
 
-// A uniformly random action of the space (Box bounds that are infinite are taken as [-1, 1]).
+// A uniformly random action of the space (envs/env.hpp's sampler).
 Vec random_action(const rlrepro::Space& s, rlrepro::Rng& rng) {
-  if (s.is_discrete()) return Vec::Constant(1, static_cast<double>(rng.uniform_int(static_cast<uint64_t>(s.n))));
-  Vec a(s.flat_dim());
-  for (Eigen::Index i = 0; i < a.size(); ++i) {
-    const double lo = std::isfinite(s.low[i]) ? s.low[i] : -1.0, hi = std::isfinite(s.high[i]) ? s.high[i] : 1.0;
-    a[i] = rng.uniform(lo, hi);
-  }
+  Vec a;
+  rlrepro::sample_uniform_action(s, rng, a);
   return a;
 }
 

@@ -1,8 +1,10 @@
 #include "envs/env.hpp"
 
+#include <cmath>
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/rng.hpp"
 
 namespace rlrepro {
 
@@ -53,6 +55,20 @@ void EnvOptions::check_all_used(const std::string& env_name) const {
   for (const auto& [k, v] : values_)
     if (!used_.count(k)) unknown.push_back(k);
   if (!unknown.empty()) fail("environment ", env_name, " has no option(s): ", join(unknown));
+}
+
+void sample_uniform_action(const Space& space, Rng& rng, Vec& action) {
+  if (space.is_discrete()) {
+    action.resize(1);
+    action[0] = static_cast<double>(rng.uniform_int(static_cast<uint64_t>(space.n)));
+    return;
+  }
+  action.resize(space.flat_dim());
+  for (int i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(space.low[i]) || !std::isfinite(space.high[i]))
+      fail("cannot sample a uniform action: action bound ", i, " is not finite");
+    action[i] = rng.uniform(space.low[i], space.high[i]);
+  }
 }
 
 }  // namespace rlrepro

@@ -33,6 +33,13 @@ struct Space {
   bool is_discrete() const { return kind == Kind::Discrete; }
 };
 
+class Rng;
+// The one uniformly random action of a space: uniform over a Box (finite bounds required: an
+// infinite bound is an error naming it, never a silent stand-in range) or over Discrete(n). The
+// training loop's random start, the random agent, `rlrepro env` rollouts and the MuJoCo step
+// benchmark's action table all draw through it.
+void sample_uniform_action(const Space& space, Rng& rng, Vec& action);
+
 // Per-term reward decomposition and other per-step facts (Gymnasium's info dict, numbers only).
 // Entries keep their order and names across steps, so a caller may index them once.
 using StepInfo = std::vector<std::pair<std::string, double>>;

@@ -4,20 +4,6 @@
 
 namespace rlrepro {
 
-void sample_uniform_action(const Space& space, Rng& rng, Vec& action) {
-  if (space.is_discrete()) {
-    action.resize(1);
-    action[0] = static_cast<double>(rng.uniform_int(static_cast<uint64_t>(space.n)));
-    return;
-  }
-  action.resize(space.flat_dim());
-  for (int i = 0; i < action.size(); ++i) {
-    if (!std::isfinite(space.low[i]) || !std::isfinite(space.high[i]))
-      fail("cannot sample a uniform action: action bound ", i, " is not finite");
-    action[i] = rng.uniform(space.low[i], space.high[i]);
-  }
-}
-
 namespace {
 
 struct RandomConfig : AgentConfig {

@@ -9,7 +9,5 @@ namespace rlrepro {
 
 std::unique_ptr<AgentConfig> make_random_agent_config();
 std::unique_ptr<Agent> make_random_agent(AgentConfig& config, const Space& obs, const Space& act, uint64_t seed);
-// Uniform over a Box (finite bounds required) or over Discrete(n).
-void sample_uniform_action(const Space& space, Rng& rng, Vec& action);
 
 }  // namespace rlrepro

@@ -12,6 +12,7 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/peak_memory.hpp"
 #include "core/rng.hpp"
 #include "core/stop_signal.hpp"
@@ -95,11 +96,7 @@ TrainResult TrainResult::from_json(const json& j) {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string fmt(double v) { return number_text_17g(v); }
 
 // One curve.csv row of an evaluation. Appended piece by piece: GCC 12 warns (-Wrestrict, a false
 // positive) on chains of "," + string.

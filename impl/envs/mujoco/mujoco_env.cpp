@@ -191,8 +191,7 @@ double MujocoEnv::bench_raw_steps_per_s(int steps) {
   const int nu = model_->nu, nq = model_->nq, nv = model_->nv;
   std::vector<Vec> table(kTable, Vec(nu));
   Rng rng(kSeed);
-  for (auto& a : table)
-    for (int i = 0; i < nu; ++i) a[i] = rng.uniform(action_space_.low[i], action_space_.high[i]);
+  for (auto& a : table) sample_uniform_action(action_space_, rng, a);
   struct Start {
     int step;
     std::vector<double> qpos_qvel;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/number_text.hpp"
 #include "envs/classic/action_check.hpp"
 #include "envs/classic/draw.hpp"
 #include "envs/classic/state_blob.hpp"
@@ -163,14 +164,15 @@ std::string multigoal_reward_map_csv(const MultiGoalEnv& env, int grid, double r
   if (grid < 2) fail("reward map: --grid must be at least 2, got ", grid);
   if (!(range > 0)) fail("reward map: --range must be positive, got ", range);
   std::string out = "x,y,reward_distance,reward_repulsive,reward_goal,state_reward\n";
-  char line[256];
   for (int j = 0; j < grid; ++j)
     for (int i = 0; i < grid; ++i) {
       const Eigen::Vector2d p(-range + 2 * range * i / (grid - 1), -range + 2 * range * j / (grid - 1));
       const auto r = env.state_reward(p);
-      std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p[0], p[1], r.distance, r.repulsive,
-                    r.goal, r.total());
-      out += line;
+      for (const double v : {p[0], p[1], r.distance, r.repulsive, r.goal, r.total()}) {
+        out += number_text_17g(v);
+        out += ',';
+      }
+      out.back() = '\n';
     }
   return out;
 }
