@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -21,6 +22,7 @@ std::string type_name(const ParamSet::Target& t) {
         else if constexpr (std::is_same_v<T, int64_t> || std::is_same_v<T, int>) return "an integer";
         else if constexpr (std::is_same_v<T, bool>) return "true or false";
         else if constexpr (std::is_same_v<T, std::string>) return "a string";
+        else if constexpr (std::is_same_v<T, ParamChoice>) return "one of " + join(p->names, ", ");
         else return "a list of integers (e.g. 256,256)";
       },
       t);
@@ -127,6 +129,10 @@ void ParamSet::set(const std::string& key, const std::string& raw) {
           else bad();
         } else if constexpr (std::is_same_v<T, std::string>) {
           *p = text;
+        } else if constexpr (std::is_same_v<T, ParamChoice>) {
+          const auto it = std::find(p->names.begin(), p->names.end(), text);
+          if (it == p->names.end()) bad();
+          p->put(static_cast<int>(it - p->names.begin()));
         } else {
           std::vector<int> v;
           std::string body = text;
@@ -195,7 +201,7 @@ void ParamSet::apply_toml_text(const std::string& text, const std::string& sourc
           } else if constexpr (std::is_same_v<T, bool>) {
             if (node->is_boolean()) text = *node->value<bool>() ? "true" : "false";
             else type_ok = false;
-          } else if constexpr (std::is_same_v<T, std::string>) {
+          } else if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, ParamChoice>) {
             if (node->is_string()) text = *node->value<std::string>();
             else type_ok = false;
           } else {
@@ -227,7 +233,14 @@ void ParamSet::apply_toml_file(const std::filesystem::path& path) {
 
 nlohmann::json ParamSet::to_json() const {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& e : entries_) std::visit([&](auto* p) { j[e.key] = *p; }, e.target);
+  for (const auto& e : entries_)
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, ParamChoice>) j[e.key] = p->names.at(static_cast<size_t>(p->get()));
+          else j[e.key] = *p;
+        },
+        e.target);
   return j;
 }
 

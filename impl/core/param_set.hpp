@@ -5,6 +5,8 @@
 // file and line for TOML), and prints every value into a run's config.json.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -13,14 +15,37 @@
 
 namespace rlrepro {
 
+// A setting with a few named values, bound to an enum field: written as its name everywhere a
+// person or a file sees it (TOML, --set, config.json, so run hashes stay those of the names),
+// parsed once into the enum, which the hot path compares.
+struct ParamChoice {
+  std::vector<std::string> names;  // in the order of get/put's indices
+  std::function<int()> get;
+  std::function<void(int)> put;
+};
+
 class ParamSet {
  public:
-  using Target = std::variant<double*, int64_t*, int*, bool*, std::string*, std::vector<int>*>;
+  using Target = std::variant<double*, int64_t*, int*, bool*, std::string*, std::vector<int>*, ParamChoice*>;
 
   // `owner` names the thing configured ("sac", "Hopper-v4") in error messages.
   explicit ParamSet(std::string owner = "config") : owner_(std::move(owner)) {}
 
   void add(const std::string& key, Target target, std::string doc);
+  // An enum field and the name of each of its values: {{E::A, "a"}, {E::B, "b"}}.
+  template <typename E>
+  void add_choice(const std::string& key, E* field, std::vector<std::pair<E, std::string>> values, std::string doc) {
+    auto choice = std::make_unique<ParamChoice>();
+    for (const auto& v : values) choice->names.push_back(v.second);
+    choice->get = [field, values] {
+      for (size_t i = 0; i < values.size(); ++i)
+        if (values[i].first == *field) return static_cast<int>(i);
+      return -1;
+    };
+    choice->put = [field, values](int i) { *field = values[static_cast<size_t>(i)].first; };
+    add(key, choice.get(), std::move(doc));
+    choices_.push_back(std::move(choice));
+  }
 
   // key=value as typed on a command line; value parsed by the key's type (lists: "256,256").
   void set(const std::string& key, const std::string& text);
@@ -46,6 +71,7 @@ class ParamSet {
   const Entry& find(const std::string& key) const;
   std::string owner_;
   std::vector<Entry> entries_;
+  std::vector<std::unique_ptr<ParamChoice>> choices_;  // what the entries' ParamChoice* point to
 };
 
 }  // namespace rlrepro

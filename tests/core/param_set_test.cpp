@@ -103,5 +103,33 @@ TEST(ParamSet, JsonRoundTrip) {
   EXPECT_EQ(b.hidden, (std::vector<int>{8, 4}));
 }
 
+enum class Mode { Fast, Careful };
+
+// A choice is parsed once into its enum and written back by name, so TOML, --set and config.json
+// (and therefore run hashes) see the same strings a plain string parameter would show.
+TEST(ParamSet, AChoiceParsesIntoItsEnumAndIsWrittenByName) {
+  Mode mode = Mode::Fast;
+  ParamSet p("algo");
+  p.add_choice("mode", &mode, {{Mode::Fast, "fast"}, {Mode::Careful, "careful"}}, "how to go");
+  EXPECT_EQ(p.to_json(), nlohmann::json({{"mode", "fast"}}));
+  p.set_assignment("mode=careful");
+  EXPECT_EQ(mode, Mode::Careful);
+  EXPECT_EQ(p.to_json()["mode"], "careful");
+  p.apply_toml_text("mode = \"fast\"\n", "t.toml");
+  EXPECT_EQ(mode, Mode::Fast);
+  p.apply_json({{"mode", "careful"}}, "config.json");
+  EXPECT_EQ(mode, Mode::Careful);
+  const std::string bad = error_of([&] { p.set("mode", "reckless"); });
+  EXPECT_NE(bad.find("parameter 'mode' must be one of fast, careful, got 'reckless'"), std::string::npos) << bad;
+  EXPECT_EQ(mode, Mode::Careful);
+  const std::string typed = error_of([&] { p.apply_toml_text("mode = 3\n", "t.toml"); });
+  EXPECT_NE(typed.find("t.toml:1"), std::string::npos) << typed;
+  EXPECT_NE(typed.find("must be one of fast, careful"), std::string::npos) << typed;
+  // Moving the set keeps the binding (the choice's storage does not move with it).
+  ParamSet moved = std::move(p);
+  moved.set("mode", "fast");
+  EXPECT_EQ(mode, Mode::Fast);
+}
+
 }  // namespace
 }  // namespace rlrepro

@@ -85,7 +85,7 @@ TEST(SacAgent, CheckpointResumesBitIdenticallyV2) { expect_resume_is_bit_identic
 
 TEST(SacAgent, CheckpointResumesBitIdenticallyV1) {
   SacSettings s = small_settings();
-  s.variant = "v1";
+  s.variant = SacVariant::V1;
   s.auto_alpha = false;
   expect_resume_is_bit_identical(s);
 }
@@ -145,15 +145,21 @@ TEST(SacAgent, PresetsAreRegisteredWithTheirDefaults) {
 
 TEST(SacAgent, BadSettingsNameTheKey) {
   auto env = make_env("Pendulum-v1");
+  auto config = find_algo("sac").make_config();
+  try {
+    config->params().set("variant", "v3");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'variant' must be one of v2, v1"), std::string::npos) << e.what();
+  }
   SacSettings s = small_settings();
-  s.variant = "v3";
+  s.batch_size = 0;
   try {
     make_sac_agent(s, env->observation_space(), env->action_space(), 1);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'variant'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'batch_size'"), std::string::npos) << e.what();
   }
-  auto config = find_algo("sac").make_config();
   EXPECT_THROW(config->params().set("no_such_key", "1"), Error);
   EXPECT_THROW(config->params().set("batch_size", "many"), Error);
 }

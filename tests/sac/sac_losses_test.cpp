@@ -172,7 +172,7 @@ TEST(SacLosses, ActorLossValueAndGradientThroughTheMinCritic) {
 }
 
 TEST(SacLosses, TemperatureLossOfEq22AndItsGradientInLogAlpha) {
-  for (const std::string form : {"alpha", "log_alpha"}) {
+  for (const AlphaLoss form : {AlphaLoss::Alpha, AlphaLoss::LogAlpha}) {
     SacSettings s = tiny_settings();
     s.alpha_loss = form;
     s.initial_alpha = 0.7;
@@ -185,7 +185,7 @@ TEST(SacLosses, TemperatureLossOfEq22AndItsGradientInLogAlpha) {
     const double h0 = -double(kAct);  // target entropy -|A|
     const double m = (-pi.logp.array() - h0).mean();
     const double loss = core.alpha_loss_and_grad();
-    EXPECT_NEAR(loss, form == "alpha" ? 0.7 * m : std::log(0.7) * m, 1e-12) << form;
+    EXPECT_NEAR(loss, form == AlphaLoss::Alpha ? 0.7 * m : std::log(0.7) * m, 1e-12) << static_cast<int>(form);
     const double analytic = core.log_alpha_grad();
     Eigen::Matrix<double, 1, 1> x;
     x(0) = core.log_alpha();
@@ -193,12 +193,12 @@ TEST(SacLosses, TemperatureLossOfEq22AndItsGradientInLogAlpha) {
       core.log_alpha() = x(0);
       return double(core.alpha_loss_and_grad());
     });
-    EXPECT_NEAR(analytic, numeric(0), 1e-8) << form;
+    EXPECT_NEAR(analytic, numeric(0), 1e-8) << static_cast<int>(form);
   }
 }
 
 TEST(SacLosses, V1ValueTargetLossAndQTarget) {
-  SacSettings s = tiny_settings("v1");
+  SacSettings s = tiny_settings(SacVariant::V1);
   s.auto_alpha = false;
   s.alpha = 0.2;
   Rng init(10);
@@ -235,7 +235,7 @@ TEST(SacLosses, V1ValueTargetLossAndQTarget) {
 }
 
 TEST(SacLosses, PerPrioritiesAreTheMeanAbsoluteTdErrorOverTheTwoCritics) {
-  for (const std::string mode : {"per_critic", "min"}) {
+  for (const PerTdTarget mode : {PerTdTarget::PerCritic, PerTdTarget::Min}) {
     SacSettings s = tiny_settings();
     s.auto_alpha = false;
     s.alpha = 0.2;
@@ -260,9 +260,9 @@ TEST(SacLosses, PerPrioritiesAreTheMeanAbsoluteTdErrorOverTheTwoCritics) {
         const double own = batch.reward(b) + bootstrap * (qbar[l](b) - 0.2 * next.logp(b));
         // ... or against the shared target with min over critics.
         const double shared = batch.reward(b) + bootstrap * (std::min(qbar[0](b), qbar[1](b)) - 0.2 * next.logp(b));
-        p += 0.5 * std::abs(q[l](b) - (mode == "per_critic" ? own : shared));
+        p += 0.5 * std::abs(q[l](b) - (mode == PerTdTarget::PerCritic ? own : shared));
       }
-      EXPECT_NEAR(core.priorities()[b], p, 1e-12) << mode << " sample " << b;
+      EXPECT_NEAR(core.priorities()[b], p, 1e-12) << static_cast<int>(mode) << " sample " << b;
     }
   }
 }

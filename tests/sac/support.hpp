@@ -24,7 +24,7 @@ inline TinyBatch tiny_batch(int obs_dim, int act_dim, int B, uint64_t seed) {
   return {rlrepro::testing::random_transitions(obs_dim, act_dim, B, seed), Eigen::RowVectorXd::Ones(B)};
 }
 
-inline SacSettings tiny_settings(const std::string& variant = "v2") {
+inline SacSettings tiny_settings(SacVariant variant = SacVariant::V2) {
   SacSettings s;
   s.variant = variant;
   s.hidden = {5, 4};

@@ -62,7 +62,7 @@ TEST(SacNoAlloc, PaperSizedUpdateAllocatesNothing) {
 
 TEST(SacNoAlloc, V1UpdateAllocatesNothing) {
   SacSettings s;
-  s.variant = "v1";
+  s.variant = SacVariant::V1;
   s.hidden = {64, 64};
   s.batch_size = 64;
   expect_no_allocation(s);

@@ -255,9 +255,10 @@ TEST(Td3Settings, BadValuesNameTheKey) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("policy_delay"), std::string::npos) << e.what();
   }
+  ParamSet named("td3");
   s = DeterministicSettings::td3();
-  s.exploration = "pink";
-  EXPECT_THROW(s.validate("td3"), Error);
+  s.bind(named);
+  EXPECT_THROW(named.set("exploration", "pink"), Error);  // a mode outside the choice never reaches validate
   s = DeterministicSettings::td3();
   s.critic_action_layer = 3;
   EXPECT_THROW(s.validate("td3"), Error);

@@ -17,7 +17,7 @@ DeterministicAgent::DeterministicAgent(const std::string& name, const Determinis
       core_(s, obs_dim_, act_dim_, s.batch_size, init_rng_, name),
       replay_(obs_dim_, act_dim_, static_cast<size_t>(s.buffer_size)), batch_(obs_dim_, act_dim_, s.batch_size) {
   if (obs_space.is_discrete()) fail(name_, ": the observation space is discrete; ", name_, " needs a Box");
-  if (s_.exploration == "ou") ou_ = OrnsteinUhlenbeckNoise(act_dim_, s_.ou_theta, s_.ou_sigma, s_.ou_dt);
+  if (s_.exploration == Exploration::Ou) ou_ = OrnsteinUhlenbeckNoise(act_dim_, s_.ou_theta, s_.ou_sigma, s_.ou_dt);
   act_ws_ = core_.actor().make_workspace(1);
   obs1_ = nn::Mat<float>::Zero(obs_dim_, 1);
   unit1_ = nn::Mat<float>::Zero(act_dim_, 1);
@@ -33,7 +33,7 @@ void DeterministicAgent::act(const Vec& obs, Vec& action, bool explore) {
     // Noise and clipping in double, on the float action (sfujim: numpy float64 noise on the
     // float32 actor output, then .clip(-max_action, max_action)).
     explore_action_ = unit1_.col(0).cast<double>();
-    if (s_.exploration == "ou") {
+    if (s_.exploration == Exploration::Ou) {
       explore_action_ += ou_.sample(act_rng_);
     } else {
       for (int i = 0; i < act_dim_; ++i) explore_action_[i] += s_.exploration_noise * act_rng_.normal();
@@ -48,7 +48,7 @@ void DeterministicAgent::act(const Vec& obs, Vec& action, bool explore) {
 void DeterministicAgent::observe(const Transition& t) {
   scaling_.to_unit(t.action, unit_action_);
   replay_.add(t.obs, unit_action_, t.reward, t.next_obs, t.terminated);
-  if ((t.terminated || t.truncated) && s_.exploration == "ou") ou_.reset();
+  if ((t.terminated || t.truncated) && s_.exploration == Exploration::Ou) ou_.reset();
 }
 
 void DeterministicAgent::update(int64_t env_step, Diagnostics& diag) {
@@ -72,7 +72,7 @@ void DeterministicAgent::update(int64_t env_step, Diagnostics& diag) {
 void DeterministicAgent::save(ArchiveWriter& w) const {
   core_.save(w, "agent.det.");
   replay_.save(w, "agent.replay");
-  if (s_.exploration == "ou") ou_.save(w, "agent.ou");
+  if (s_.exploration == Exploration::Ou) ou_.save(w, "agent.ou");
   put_rng_state(w, "agent.rng.init", init_rng_.state());
   put_rng_state(w, "agent.rng.act", act_rng_.state());
   put_rng_state(w, "agent.rng.replay", replay_rng_.state());
@@ -83,7 +83,7 @@ void DeterministicAgent::save(ArchiveWriter& w) const {
 void DeterministicAgent::load(const ArchiveReader& r) {
   core_.load(r, "agent.det.");
   replay_.load(r, "agent.replay");
-  if (s_.exploration == "ou") ou_.load(r, "agent.ou");
+  if (s_.exploration == Exploration::Ou) ou_.load(r, "agent.ou");
   init_rng_.set_state(get_rng_state(r, "agent.rng.init"));
   act_rng_.set_state(get_rng_state(r, "agent.rng.act"));
   replay_rng_.set_state(get_rng_state(r, "agent.rng.replay"));

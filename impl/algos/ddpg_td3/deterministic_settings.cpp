@@ -27,7 +27,8 @@ void DeterministicSettings::bind(ParamSet& ps) {
   ps.add("policy_delay", &policy_delay, "actor and target updates every N critic updates (TD3: 2; DDPG: 1)");
   ps.add("target_noise", &target_noise, "std of target policy smoothing noise, unit action box (TD3: 0.2; DDPG: 0)");
   ps.add("target_noise_clip", &target_noise_clip, "clip of the smoothing noise (TD3: 0.5)");
-  ps.add("exploration", &exploration, "exploration noise: gaussian (TD3, OurDDPG) or ou (Lillicrap)");
+  ps.add_choice("exploration", &exploration, {{Exploration::Gaussian, "gaussian"}, {Exploration::Ou, "ou"}},
+                "exploration noise: gaussian (TD3, OurDDPG) or ou (Lillicrap)");
   ps.add("exploration_noise", &exploration_noise, "std of the Gaussian exploration noise, unit action box (0.1)");
   ps.add("ou_theta", &ou_theta, "Ornstein-Uhlenbeck mean reversion (Lillicrap: 0.15)");
   ps.add("ou_sigma", &ou_sigma, "Ornstein-Uhlenbeck diffusion (Lillicrap: 0.2)");
@@ -63,7 +64,6 @@ void DeterministicSettings::validate(const std::string& owner) const {
   if (!(target_noise >= 0) || !std::isfinite(target_noise)) bad("target_noise", target_noise, ">= 0");
   if (!(target_noise_clip >= 0) || !std::isfinite(target_noise_clip))
     bad("target_noise_clip", target_noise_clip, ">= 0");
-  if (exploration != "gaussian" && exploration != "ou") bad("exploration", exploration, "gaussian or ou");
   if (!(exploration_noise >= 0) || !std::isfinite(exploration_noise))
     bad("exploration_noise", exploration_noise, ">= 0");
   if (!(ou_dt > 0) || !std::isfinite(ou_dt)) bad("ou_dt", ou_dt, "> 0");
@@ -96,7 +96,7 @@ DeterministicSettings DeterministicSettings::original_ddpg() {
   s.twin_q = false;
   s.policy_delay = 1;
   s.target_noise = 0.0;
-  s.exploration = "ou";
+  s.exploration = Exploration::Ou;
   return s;
 }
 

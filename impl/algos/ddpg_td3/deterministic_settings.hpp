@@ -25,6 +25,9 @@
 
 namespace rlrepro::algos {
 
+// Exploration noise: Gaussian (TD3, OurDDPG) or Ornstein-Uhlenbeck (Lillicrap et al.).
+enum class Exploration { Gaussian, Ou };
+
 struct DeterministicSettings {
   std::vector<int> actor_hidden = {256, 256};
   std::vector<int> critic_hidden = {256, 256};
@@ -44,7 +47,7 @@ struct DeterministicSettings {
   int policy_delay = 2;            // actor and target updates every policy_delay-th critic update
   double target_noise = 0.2;       // std of the target policy smoothing noise (0: none, as DDPG)
   double target_noise_clip = 0.5;
-  std::string exploration = "gaussian";  // gaussian | ou
+  Exploration exploration = Exploration::Gaussian;
   double exploration_noise = 0.1;  // std of the Gaussian exploration noise
   double ou_theta = 0.15;
   double ou_sigma = 0.2;

@@ -150,7 +150,7 @@ void register_sac_algos(std::vector<AlgoEntry>& registry) {
   add("sac", "SAC v2: twin Q, target Q, automatic temperature (defaults: D3QN/PPO/SAC course project, Haarnoja 2018b)",
       SacSettings{});
   SacSettings v1;
-  v1.variant = "v1";
+  v1.variant = algos::SacVariant::V1;
   v1.auto_alpha = false;
   add("sac-v1", "SAC v1: V and target V, twin Q, fixed alpha 0.2 (Haarnoja et al. 2018a; EAC replication eqs. 4-6)", v1);
   SacSettings per;

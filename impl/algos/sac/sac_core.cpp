@@ -101,7 +101,7 @@ void SacCore<T>::compute_v1_q_target(const SacBatch<T>& b) {
 template <typename T>
 T SacCore<T>::critic_loss_and_grad(const SacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
-  const bool own = s_.per_td_target == "per_critic";
+  const bool own = s_.per_td_target == PerTdTarget::PerCritic;
   T total = T(0);
   for (size_t l = 0; l < q_.size(); ++l) {
     q_[l].net().zero_grad();
@@ -189,7 +189,7 @@ T SacCore<T>::alpha_loss_and_grad() {
   m /= double(B);
   const double log_alpha = double(log_alpha_(0));
   double loss;
-  if (s_.alpha_loss == "alpha") {
+  if (s_.alpha_loss == AlphaLoss::Alpha) {
     loss = std::exp(log_alpha) * m;  // eq. 22; d/dlog(alpha) = alpha * m
     log_alpha_grad_ = loss;
   } else {

@@ -7,7 +7,8 @@
 namespace rlrepro::algos {
 
 void SacSettings::bind(ParamSet& ps) {
-  ps.add("variant", &variant, "v2 (twin Q, target Q; Haarnoja et al. 2018b) or v1 (V and target V; 2018a)");
+  ps.add_choice("variant", &variant, {{SacVariant::V2, "v2"}, {SacVariant::V1, "v1"}},
+                "v2 (twin Q, target Q; Haarnoja et al. 2018b) or v1 (V and target V; 2018a)");
   ps.add("hidden", &hidden, "hidden layer sizes of actor, critics and V (course project: 256,256 ReLU)");
   ps.add("twin_q", &twin_q, "two Q-functions, minimum used in targets and actor loss (both SAC papers)");
   ps.add("lr", &lr, "Adam learning rate of actor, critics and V (course project: 3e-4)");
@@ -23,7 +24,8 @@ void SacSettings::bind(ParamSet& ps) {
   ps.add("alpha", &alpha, "fixed temperature when auto_alpha is false (course project: 0.2)");
   ps.add("initial_alpha", &initial_alpha, "initial temperature when tuned (softlearning / SB3: 1.0)");
   ps.add("target_entropy_per_dim", &target_entropy_per_dim, "target entropy H0 = this * |A| (Haarnoja 2018b: -1)");
-  ps.add("alpha_loss", &alpha_loss, "alpha (eq. 22: alpha * E[-logp - H0]) or log_alpha (softlearning's form)");
+  ps.add_choice("alpha_loss", &alpha_loss, {{AlphaLoss::Alpha, "alpha"}, {AlphaLoss::LogAlpha, "log_alpha"}},
+                "alpha (eq. 22: alpha * E[-logp - H0]) or log_alpha (softlearning's form)");
   ps.add("log_std_min", &log_std_min, "log-std clamp, lower (Haarnoja's code: -20)");
   ps.add("log_std_max", &log_std_max, "log-std clamp, upper (Haarnoja's code: 2)");
   ps.add("per", &per, "prioritized replay (course project Sec. 4.2)");
@@ -32,15 +34,14 @@ void SacSettings::bind(ParamSet& ps) {
   ps.add("per_beta_increment", &per_beta_increment, "beta_2 increase per env step (course project: 0.001)");
   ps.add("per_beta_max", &per_beta_max, "beta_2 cap (course project: 1.0)");
   ps.add("per_epsilon", &per_epsilon, "added to |TD error| so no priority is zero (Schaul et al.: small constant)");
-  ps.add("per_td_target", &per_td_target,
-         "per_critic (eq. 23: each critic against its own target Q) or min (against the training target)");
+  ps.add_choice("per_td_target", &per_td_target, {{PerTdTarget::PerCritic, "per_critic"}, {PerTdTarget::Min, "min"}},
+                "per_critic (eq. 23: each critic against its own target Q) or min (against the training target)");
 }
 
 void SacSettings::validate() const {
   const auto bad = [](const char* key, const auto& value, const char* need) {
     fail("sac: parameter '", key, "' = ", value, " is invalid; need ", need);
   };
-  if (variant != "v1" && variant != "v2") bad("variant", variant, "v1 or v2");
   if (hidden.empty()) bad("hidden", "[]", "at least one hidden layer");
   for (int h : hidden)
     if (h <= 0) bad("hidden", h, "positive layer sizes");
@@ -56,9 +57,7 @@ void SacSettings::validate() const {
   if (!(alpha >= 0) || !std::isfinite(alpha)) bad("alpha", alpha, ">= 0");
   if (!(initial_alpha > 0) || !std::isfinite(initial_alpha)) bad("initial_alpha", initial_alpha, "> 0");
   if (!std::isfinite(target_entropy_per_dim)) bad("target_entropy_per_dim", target_entropy_per_dim, "a finite number");
-  if (alpha_loss != "alpha" && alpha_loss != "log_alpha") bad("alpha_loss", alpha_loss, "alpha or log_alpha");
   if (!(log_std_min < log_std_max)) bad("log_std_min", log_std_min, "a value below log_std_max");
-  if (per_td_target != "per_critic" && per_td_target != "min") bad("per_td_target", per_td_target, "per_critic or min");
 }
 
 }  // namespace rlrepro::algos

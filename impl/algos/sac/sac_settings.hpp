@@ -12,8 +12,17 @@
 
 namespace rlrepro::algos {
 
+// v2: twin Q + target Qs (Haarnoja et al. 2018b); v1: V + target V (2018a).
+enum class SacVariant { V2, V1 };
+// The temperature's loss: eq. 22's alpha * E[-logp - H0] (Alpha), or with log(alpha) in place of
+// alpha (LogAlpha: softlearning, SB3).
+enum class AlphaLoss { Alpha, LogAlpha };
+// Prioritized replay's TD error: each critic against its own target Q (PerCritic, eq. 23 of the
+// course project literally) or against the shared minimum target (Min).
+enum class PerTdTarget { PerCritic, Min };
+
 struct SacSettings {
-  std::string variant = "v2";        // v2: twin Q + target Qs (Haarnoja 2018b); v1: V + target V (2018a)
+  SacVariant variant = SacVariant::V2;
   std::vector<int> hidden = {256, 256};
   bool twin_q = true;                // two Q-functions and their minimum (both generations use it)
   double lr = 3e-4;                  // actor, critics, V
@@ -29,8 +38,7 @@ struct SacSettings {
   double alpha = 0.2;                // the fixed temperature
   double initial_alpha = 1.0;        // start of the tuned temperature (softlearning, SB3)
   double target_entropy_per_dim = -1.0;  // H0 = this * |A| (the -|A| heuristic)
-  std::string alpha_loss = "alpha";  // "alpha": eq. 22, J = alpha * E[-logp - H0];
-                                     // "log_alpha": log(alpha) in place of alpha (softlearning, SB3)
+  AlphaLoss alpha_loss = AlphaLoss::Alpha;
   double log_std_min = -20.0;
   double log_std_max = 2.0;
   bool per = false;                  // prioritized replay
@@ -39,12 +47,11 @@ struct SacSettings {
   double per_beta_increment = 0.001;
   double per_beta_max = 1.0;
   double per_epsilon = 1e-6;
-  std::string per_td_target = "per_critic";  // eq. 23 literally: critic l's error against its own
-                                             // target Q_l(s',a'); "min": the shared (min) target
+  PerTdTarget per_td_target = PerTdTarget::PerCritic;
 
   void bind(ParamSet& ps);
   void validate() const;  // names the offending key
-  bool v1() const { return variant == "v1"; }
+  bool v1() const { return variant == SacVariant::V1; }
   int64_t first_update_step() const { return update_after < 0 ? start_steps : update_after; }
 };
 
