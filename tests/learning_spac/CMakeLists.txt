@@ -1,1 +1,1 @@
-rlrepro_gtest(learning_spac LIBS rlrepro_train LABELS learning TIMEOUT 1200)
+rlrepro_gtest(learning_spac LIBS rlrepro_train rlrepro_algos rlrepro_envs LABELS learning TIMEOUT 1200)
