@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "execute/console_progress.hpp"
 #include "execute/cost_model.hpp"
+#include "replicate/report_pictures.hpp"
 #include "replicate/report_writer.hpp"
 #include "replicate/run_index.hpp"
 
@@ -448,8 +449,8 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* e
   for (const auto& [k, v] : counts) out << "; " << v << " " << k;
   out << "\n";
 
-  analyze(paths, ref.id, opt.budget, checks, out);
-  if (opt.report) report(paths, ref.id, opt.budget, opt.figures, out);
+  analyze(paths, ref, opt.budget, checks, out);
+  if (opt.report) report(paths, ref, opt.budget, opt.figures, out);
   if (not_complete) out << "[replicate] " << not_complete << " runs did not complete (see the report's Runs section)\n";
   if (unfinished) {
     out << "[replicate] " << unfinished << " runs have no final.json; rerun this command to retry them\n";
@@ -460,7 +461,12 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* e
 
 json analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget, const CheckRunner& checks,
              std::ostream& out) {
-  const Reference ref = load_paper(paths, paper);
+  return analyze(paths, load_paper(paths, paper), budget, checks, out);
+}
+
+json analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget, const CheckRunner& checks,
+             std::ostream& out) {
+  const std::string& paper = ref.id;
   const Evaluation ev = evaluate_existing_stages(ref, budget, paths.runs, live_registry(), checks);
   const RunIndex& index = ev.index;
   const json& claims = ev.claims;
@@ -510,7 +516,12 @@ json analyze(const EnginePaths& paths, const std::string& paper, const std::stri
 
 fs::path report(const EnginePaths& paths, const std::string& paper, const std::string& budget, bool figures,
                 std::ostream& out) {
-  const Reference ref = load_paper(paths, paper);
+  return report(paths, load_paper(paths, paper), budget, figures, out);
+}
+
+fs::path report(const EnginePaths& paths, const Reference& ref, const std::string& budget, bool figures,
+                std::ostream& out) {
+  const std::string& paper = ref.id;
   const fs::path dir = results_dir(paths, paper, budget);
   if (!fs::exists(dir / "claims.json"))
     fail("no results for ", paper, " at budget ", budget, " (", (dir / "claims.json").string(),
@@ -548,36 +559,15 @@ fs::path report(const EnginePaths& paths, const std::string& paper, const std::s
       fs::create_directories(fig_dir);
       for (const auto& e : fs::directory_iterator(fig_dir))
         if (e.path().extension() == ".png") fs::remove(e.path());
-      // The multi-goal worlds' reward maps (SPAC Fig. 1a/c), drawn beside the curves.
-      std::error_code ec;
-      const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-      std::set<std::string> envs;
-      if (ref.has_budget(budget))
-        for (const auto& blk : ref.budget(budget).grid)
-          for (const auto& env : blk.envs)
-            if (env.rfind("MultiGoal", 0) == 0) envs.insert(env);
-      for (const auto& env : envs)
-        if (!ec && run_program({self.string(), "env", "reward-map", "--env", env, "--grid", "71", "--out",
-                                (dir / ("reward_map_" + env + ".csv")).string()},
-                               dir / "reward_map.log") != 0)
-          out << "[report] no reward map for " << env << " (see " << (dir / "reward_map.log").string() << ")\n";
-      // A snapshot of each MuJoCo task (OSMesa renderer, the nominal start state).
-      std::set<std::string> mujoco_envs;
-      if (ref.has_budget(budget))
-        for (const auto& blk : ref.budget(budget).grid)
-          for (const auto& env : blk.envs)
-            if (env.size() > 3 && env.compare(env.size() - 3, 3, "-v4") == 0) mujoco_envs.insert(env);
-      for (const auto& env : mujoco_envs) {
-        const fs::path frames = dir / "snapshots" / env;
-        if (!ec && run_program({self.string(), "env", "render", "--env", env, "--steps", "1", "--every", "1",
-                                "--reset-noise-scale", "0", "--out", frames.string()},
-                               dir / "render.log") == 0 &&
-            fs::exists(frames / "frame_00000.png")) {
-          fs::copy_file(frames / "frame_00000.png", fig_dir / ("snapshot_" + env + ".png"),
-                        fs::copy_options::overwrite_existing);
-          in.figures.push_back({(fs::path("figures") / paper / ("snapshot_" + env + ".png")).string(),
+      // The multi-goal worlds' reward maps (SPAC Fig. 1a/c), drawn beside the curves, and a
+      // snapshot of each MuJoCo task (report_pictures.hpp).
+      for (const auto& env : budget_envs_of_family(ref, budget, "multigoal"))
+        write_reward_map(env, dir / ("reward_map_" + env + ".csv"), out);
+      for (const auto& env : budget_envs_of_family(ref, budget, "mujoco")) {
+        const std::string file = "snapshot_" + env + ".png";
+        if (write_start_snapshot(env, fig_dir / file, out))
+          in.figures.push_back({(fs::path("figures") / paper / file).string(),
                                 cat(env, " at its nominal start state (MuJoCo, OSMesa renderer)")});
-        }
       }
       const int rc = run_program({python.string(), script.string(), "--results", dir.string(), "--out", fig_dir.string()},
                                  dir / "plot.log");

@@ -58,12 +58,17 @@ struct ReplicateOptions {
 int replicate(const EnginePaths& paths, const ReplicateOptions& options, Executor* executor, const CheckRunner& checks,
               std::ostream& out);
 
-// Writes claims.json, runs.json and curves.json; returns claims.json's document.
+// Writes claims.json, runs.json and curves.json; returns claims.json's document. The overloads
+// with a Reference take the paper already loaded (replicate loads it once for all three steps).
 nlohmann::json analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget,
+                       const CheckRunner& checks, std::ostream& out);
+nlohmann::json analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget,
                        const CheckRunner& checks, std::ostream& out);
 
 // Writes the report (and figures when asked and /usr/bin/python3 can draw them) and the index.
 std::filesystem::path report(const EnginePaths& paths, const std::string& paper, const std::string& budget,
                              bool figures, std::ostream& out);
+std::filesystem::path report(const EnginePaths& paths, const Reference& ref, const std::string& budget, bool figures,
+                             std::ostream& out);
 
 }  // namespace rlrepro::replicate
