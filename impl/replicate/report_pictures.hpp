@@ -15,8 +15,9 @@ namespace rlrepro::replicate {
 // The envs of a budget's grid whose registry family is `family` ("mujoco", "multigoal", ...).
 std::set<std::string> budget_envs_of_family(const Reference& ref, const std::string& budget, const std::string& family);
 
-// reset(0) with reset noise 0, rendered at 256 x 256 into `png`. False (with the reason on `out`)
-// when the env or the renderer cannot draw it; the report then goes on without the snapshot.
+// reset(0) with reset noise 0, rendered at 256 x 256 into `png`, in a forked child so that a
+// renderer that exits or crashes costs only the picture. False (with the reason on `out`) when the
+// env or the renderer cannot draw it; the report then goes on without the snapshot.
 bool write_start_snapshot(const std::string& env, const std::filesystem::path& png, std::ostream& out);
 
 // The multi-goal world's state reward on a 71 x 71 grid over [-7, 7]^2 (the walls) into `csv`.

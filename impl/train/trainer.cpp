@@ -57,10 +57,18 @@ TrainSpec TrainSpec::from_json(const json& j) {
   TrainSpec s;
   auto read = [&j](const char* key, auto& field) {
     if (!j.contains(key)) return;
+    using Field = std::decay_t<decltype(field)>;
+    const json& v = j.at(key);
+    // nlohmann converts 2.5 to 2 and -1 to 2^64 - 1 without a word: integers must be written as such.
+    if constexpr (std::is_integral_v<Field>) {
+      if (!v.is_number_integer() || (std::is_unsigned_v<Field> && !v.is_number_unsigned()))
+        fail("train spec: field '", key, "' must be ", std::is_unsigned_v<Field> ? "a non-negative integer" : "an integer",
+             ", got ", v.dump());
+    }
     try {
-      field = j.at(key).get<std::decay_t<decltype(field)>>();
+      field = v.get<Field>();
     } catch (const json::exception&) {
-      fail("train spec: field '", key, "' has the wrong type (", j.at(key).type_name(), ")");
+      fail("train spec: field '", key, "' has the wrong type (", v.type_name(), ")");
     }
   };
   read("algo", s.algo);
@@ -218,7 +226,13 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
   TrainProfile* const prof = options.profile;
   using clock = std::chrono::steady_clock;
   auto record_evaluation = [&] {
-    const auto t = clock::now();
+    struct Timed {  // counted on every way out, a throwing evaluation included
+      TrainProfile* p;
+      clock::time_point t;
+      ~Timed() {
+        if (p) p->evaluation_s += std::chrono::duration<double>(clock::now() - t).count();
+      }
+    } timed{prof, clock::now()};
     const EvaluationRecord rec = loop.evaluate();
     curve += curve_row(rec);
     const double w = wall();
@@ -235,7 +249,6 @@ TrainResult train(const TrainSpec& spec, const fs::path& dir, const TrainOptions
     write_file_atomic(dir / "curve.csv", curve);
     write_file_atomic(dir / "timing.csv", timing);
     progress.evaluation(rec.step, rec.eval.mean, rec.eval.std);
-    if (prof) prof->evaluation_s += std::chrono::duration<double>(clock::now() - t).count();
   };
   auto checkpoint_now = [&] {
     ArchiveWriter w;

@@ -90,7 +90,7 @@ auto timed(TrainProfile* profile, double TrainProfile::*phase, Fn&& fn) {
 }  // namespace
 
 TrainingLoop::TrainingLoop(const TrainSpec& spec, const ArchiveReader* checkpoint, const std::string& checkpoint_name)
-    : spec_(spec),
+    : spec_((validate_train_spec(spec), spec)),
       spec_text_(spec.to_json().dump()),
       config_(configure_algo(spec)),
       env_(make_env(spec.env, EnvOptions(spec.env_options))),

@@ -42,7 +42,7 @@ struct EvaluationRecord {
 
 class TrainingLoop {
  public:
-  // A validated spec (validate_train_spec); builds the envs, the agent and the random streams. A
+  // Validates the spec (validate_train_spec), then builds the envs, the agent and the random streams. A
   // fresh loop resets the env for its first episode; one resumed from a checkpoint (written by
   // save) takes all of its state from it instead. A checkpoint of another spec, or with a loop state
   // this spec cannot have produced (a negative step, a wrong-sized observation), fails naming

@@ -163,7 +163,15 @@ TEST(Trainer, ASpecFileNamesItsUnknownMissingOrMistypedField) {
   EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"eval_evry", 5}}).find("unknown field 'eval_evry'"),
             std::string::npos);
   EXPECT_NE(error_of({{"env", "Pendulum-v1"}}).find("'algo' is required"), std::string::npos);
-  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"steps", "many"}}).find("'steps' has the wrong type"),
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"steps", "many"}}).find("'steps' must be an integer"),
+            std::string::npos);
+  // Numbers nlohmann would convert silently: 2.5 episodes is not 2, seed -1 is not 2^64 - 1.
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"eval_episodes", 2.5}})
+                .find("'eval_episodes' must be an integer, got 2.5"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"seed", -1}}).find("'seed' must be a non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"algo", "random"}, {"env", "Pendulum-v1"}, {"overrides", "lr=1"}}).find("'overrides' has the wrong type"),
             std::string::npos);
   EXPECT_NE(error_of(nlohmann::json::array()).find("JSON object"), std::string::npos);
 }
@@ -203,6 +211,8 @@ TEST(Trainer, TheLoopComponentEvaluatesOnTheScheduleThatTrainRecords) {
     EXPECT_EQ(std::stod(rows[i].substr(a, rows[i].find(',', a) - a)), means[i]) << rows[i];
   }
   EXPECT_EQ(loop.evaluations(), 4);
+  s.eval_every = 0;  // the component checks its spec itself, rather than divide by zero
+  EXPECT_THROW(TrainingLoop{s}, Error);
 }
 
 }  // namespace
