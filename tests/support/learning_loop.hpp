@@ -15,8 +15,7 @@ namespace rlrepro::testing {
 template <typename Done>
 int64_t train_until(const TrainSpec& spec, Done done) {
   configure_eigen_caches();
-  validate_train_spec(spec);
-  TrainingLoop loop(spec);
+  TrainingLoop loop(spec);  // validates the spec itself
   if (loop.evaluation_due()) loop.evaluate();  // the untrained agent's, as train() records it
   while (!loop.finished()) {
     loop.step_once();
