@@ -445,9 +445,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
     // A resumed replicate ran only the runs still missing: its wall time covers those alone.
     const int executed = in.execution.value("runs_executed", -1), total = in.execution.value("runs_total", -1);
     md << "; the last `rlrepro replicate`";
-    if (executed >= 0 && total >= 0 && executed != total) md << " ran " << executed << " of the " << total << " runs and";
-    md << " took " << format_duration(in.execution.value("wall_s", 0.0)) << " with --jobs "
-       << in.execution.value("jobs", 1) << " on " << in.execution.value("host", std::string("?"));
+    if (executed == 0 && total > 0) {
+      // A replicate that found everything done says nothing about how the runs were made.
+      md << " found all " << total << " runs complete and ran none";
+    } else {
+      if (executed >= 0 && total >= 0 && executed != total) md << " ran " << executed << " of the " << total << " runs and";
+      md << " took " << format_duration(in.execution.value("wall_s", 0.0)) << " with --jobs "
+         << in.execution.value("jobs", 1) << " on " << in.execution.value("host", std::string("?"));
+    }
   }
   md << ".";
   if (!commits.empty()) md << " Which commits made them: see Provenance above.";

@@ -253,4 +253,11 @@ TEST(ReportWriter, RuntimeSaysHowManyRunsTheLastReplicateExecuted) {
   in.execution["runs_executed"] = 80;  // a replicate that ran the whole grid says only how long it took
   md = rp::render_report(ref, in);
   EXPECT_NE(md.find("the last `rlrepro replicate` took 1h 02m with --jobs 2 on vm"), std::string::npos) << md;
+  // A resume that found every run complete ran nothing: its 0 s and job count describe no run.
+  in.execution["runs_executed"] = 0;
+  in.execution["wall_s"] = 0.0;
+  in.execution["jobs"] = 1;
+  md = rp::render_report(ref, in);
+  EXPECT_NE(md.find("the last `rlrepro replicate` found all 80 runs complete and ran none."), std::string::npos) << md;
+  EXPECT_EQ(md.find("took 0s"), std::string::npos) << md;
 }
