@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/archive.hpp"
@@ -30,12 +31,15 @@ class Diagnostics {
  public:
   explicit Diagnostics(std::vector<std::string> names = {})
       : names_(std::move(names)), sum_(names_.size(), 0.0), count_(names_.size(), 0) {}
-  int index(const std::string& name) const {
+  int index(std::string_view name) const {
     for (size_t i = 0; i < names_.size(); ++i)
       if (names_[i] == name) return static_cast<int>(i);
-    fail("no diagnostic named '", name, "'");
+    fail("no diagnostic named '", name, "'; this agent declares ", names_.size(), " (diagnostic_names())");
   }
-  void add(int i, double v) {
+  // By name, not by position: the column a value lands in cannot drift from the name declared for it.
+  // A handful of short string compares per update; no allocation.
+  void add(std::string_view name, double v) {
+    const int i = index(name);
     sum_[i] += v;
     ++count_[i];
   }

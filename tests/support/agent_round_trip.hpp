@@ -148,7 +148,9 @@ inline void expect_round_trip(const std::function<std::unique_ptr<Agent>(uint64_
                                                           << joined(differing_entries(after_a, after_b));
   for (size_t i = 0; i < diag_a.names().size(); ++i) {
     const double a = diag_a.mean(int(i)), b = diag_b.mean(int(i));
-    if (updates_every_step) EXPECT_FALSE(std::isnan(a)) << diag_a.names()[i];
+    if (updates_every_step) {
+      EXPECT_FALSE(std::isnan(a)) << diag_a.names()[i];
+    }
     EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << diag_a.names()[i] << ": " << a << " vs " << b;  // NaN == NaN
   }
 }

@@ -7,7 +7,6 @@
 namespace rlrepro::algos {
 
 namespace {
-enum Diag { kCriticLoss, kActorLoss, kQMean, kTdMean, kTdMax };
 }  // namespace
 
 DeterministicAgent::DeterministicAgent(const std::string& name, const DeterministicSettings& s,
@@ -61,11 +60,11 @@ void DeterministicAgent::update(int64_t env_step, Diagnostics& diag) {
                                          batch_.terminated.head(B)};
     core_.update(view, noise_rng_, stats_);
     ++updates_;
-    diag.add(kCriticLoss, stats_.critic_loss);
-    if (stats_.actor_updated) diag.add(kActorLoss, stats_.actor_loss);
-    diag.add(kQMean, stats_.q_mean);
-    diag.add(kTdMean, stats_.td_error_mean);
-    diag.add(kTdMax, stats_.td_error_max);
+    diag.add("critic_loss", stats_.critic_loss);
+    if (stats_.actor_updated) diag.add("actor_loss", stats_.actor_loss);
+    diag.add("q_mean", stats_.q_mean);
+    diag.add("td_error_mean", stats_.td_error_mean);
+    diag.add("td_error_max", stats_.td_error_max);
   }
 }
 

@@ -42,7 +42,6 @@ DqnAgent::DqnAgent(const DqnSettings& settings, const Space& obs_space, const Sp
     heldout_pass_ = core_.online().make_pass(s_.heldout_states);
     heldout_ = nn::Mat<float>::Zero(obs_dim_, s_.heldout_states);
   }
-  diag_heldout_ = static_cast<int>(diagnostic_names().size()) - 1;
 }
 
 std::vector<std::string> DqnAgent::diagnostic_names() const {
@@ -85,12 +84,11 @@ void DqnAgent::update(int64_t env_step, Diagnostics& diag) {
       const DqnBatch<float> view{batch_.obs.leftCols(B), batch_.action.leftCols(B), batch_.next_obs.leftCols(B),
                                  batch_.reward.head(B), batch_.terminated.head(B)};
       core_.update(view, stats_);
-      int i = 0;
-      diag.add(i++, stats_.loss);
-      diag.add(i++, stats_.q_mean);
-      diag.add(i++, stats_.target_mean);
-      diag.add(i++, stats_.grad_norm);
-      diag.add(i++, schedule_(observed_));
+      diag.add("loss", stats_.loss);
+      diag.add("q_mean", stats_.q_mean);
+      diag.add("target_mean", stats_.target_mean);
+      diag.add("grad_norm", stats_.grad_norm);
+      diag.add("epsilon", schedule_(observed_));
     }
   }
   if (env_step % s_.target_update_every == 0) {
@@ -109,7 +107,7 @@ double DqnAgent::heldout_max_q() {
 
 void DqnAgent::evaluation_diagnostics(Diagnostics& diag) {
   const double v = heldout_max_q();
-  if (std::isfinite(v)) diag.add(diag_heldout_, v);
+  if (std::isfinite(v)) diag.add("heldout_max_q", v);
 }
 
 UpdateCost DqnAgent::update_cost() const {

@@ -73,7 +73,6 @@ class DqnAgent final : public Agent, public HasUpdateCost {
   int heldout_count_ = 0;
   int64_t observed_ = 0, target_syncs_ = 0;
   DqnUpdateStats stats_;
-  int diag_heldout_ = -1;
 };
 
 std::unique_ptr<Agent> make_dqn_agent(const DqnSettings& settings, const Space& obs, const Space& act, uint64_t seed);

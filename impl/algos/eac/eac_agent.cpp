@@ -1,7 +1,7 @@
 #include "algos/eac/eac_agent.hpp"
 
 #include "algos/common/action_scaling.hpp"
-#include "algos/common/uniform_replay_agent.hpp"
+#include "algos/common/replay_agent.hpp"
 #include "algos/eac/eac_core.hpp"
 #include "core/error.hpp"
 
@@ -9,7 +9,7 @@ namespace rlrepro::algos {
 
 namespace {
 
-struct EacTraits {
+struct EacTraits : UniformReplayTraits<EacBatch<float>, EacCore<float>> {
   using Settings = EacSettings;
   using Core = EacCore<float>;
   using Batch = EacBatch<float>;
@@ -19,21 +19,20 @@ struct EacTraits {
   static constexpr const char* label = "EAC";
   static constexpr const char* archive_prefix = "agent.eac.";
 
-  static std::vector<std::string> diagnostic_names() {
+  static std::vector<std::string> diagnostic_names(const Settings&) {
     return {"critic_loss",  "actor_loss", "value_loss", "transition_loss", "inverse_loss",
             "empowerment", "log_pi",     "q_mean"};
   }
 
-  static void add_diagnostics(const Stats& stats, Diagnostics& diag) {
-    int i = 0;
-    diag.add(i++, stats.critic_loss);
-    diag.add(i++, stats.actor_loss);
-    diag.add(i++, stats.value_loss);
-    diag.add(i++, stats.transition_loss);
-    diag.add(i++, stats.inverse_loss);
-    diag.add(i++, stats.empowerment);
-    diag.add(i++, stats.log_pi);
-    diag.add(i++, stats.q_mean);
+  static void add_diagnostics(const Settings&, const Stats& stats, int64_t /*env_step*/, Diagnostics& diag) {
+    diag.add("critic_loss", stats.critic_loss);
+    diag.add("actor_loss", stats.actor_loss);
+    diag.add("value_loss", stats.value_loss);
+    diag.add("transition_loss", stats.transition_loss);
+    diag.add("inverse_loss", stats.inverse_loss);
+    diag.add("empowerment", stats.empowerment);
+    diag.add("log_pi", stats.log_pi);
+    diag.add("q_mean", stats.q_mean);
   }
 
   template <typename Column>
@@ -46,7 +45,7 @@ struct EacTraits {
 
 std::unique_ptr<Agent> make_eac_agent(const EacSettings& settings, const Space& obs, const Space& act, uint64_t seed) {
   settings.validate();
-  return std::make_unique<UniformReplayAgent<EacTraits>>(settings, obs, act, seed);
+  return std::make_unique<ReplayAgent<EacTraits>>(settings, obs, act, seed);
 }
 
 }  // namespace rlrepro::algos

@@ -136,16 +136,15 @@ void PpoAgent::update(int64_t /*env_step*/, Diagnostics& diag) {
   rollout_.clear();
   ++updates_;
   const double m = minibatches;
-  int i = 0;
-  diag.add(i++, sum.loss / m);
-  diag.add(i++, sum.policy_loss / m);
-  diag.add(i++, sum.value_loss / m);
-  diag.add(i++, sum.entropy / m);
-  diag.add(i++, sum.approx_kl / m);
-  diag.add(i++, sum.clip_fraction / m);
-  diag.add(i++, explained);
-  diag.add(i++, grad_norm_sum / m);
-  if (!core_.discrete()) diag.add(i++, core_.log_std().template cast<double>().mean());
+  diag.add("loss", sum.loss / m);
+  diag.add("policy_loss", sum.policy_loss / m);
+  diag.add("value_loss", sum.value_loss / m);
+  diag.add("entropy", sum.entropy / m);
+  diag.add("approx_kl", sum.approx_kl / m);
+  diag.add("clip_fraction", sum.clip_fraction / m);
+  diag.add("explained_variance", explained);
+  diag.add("grad_norm", grad_norm_sum / m);
+  if (!core_.discrete()) diag.add("log_std_mean", core_.log_std().template cast<double>().mean());
 }
 
 void PpoAgent::save(ArchiveWriter& w) const {

@@ -2,7 +2,7 @@
 
 #include "algos/common/action_scaling.hpp"
 #include "algos/common/finite.hpp"
-#include "algos/common/uniform_replay_agent.hpp"
+#include "algos/common/replay_agent.hpp"
 #include "algos/spac/spac_core.hpp"
 #include "core/error.hpp"
 
@@ -10,7 +10,7 @@ namespace rlrepro::algos {
 
 namespace {
 
-struct SpacTraits {
+struct SpacTraits : UniformReplayTraits<SpacBatch<float>, SpacCore<float>> {
   using Settings = SpacSettings;
   using Core = SpacCore<float>;
   using Batch = SpacBatch<float>;
@@ -20,19 +20,18 @@ struct SpacTraits {
   static constexpr const char* label = "SPAC";
   static constexpr const char* archive_prefix = "agent.spac.";
 
-  static std::vector<std::string> diagnostic_names() {
+  static std::vector<std::string> diagnostic_names(const Settings&) {
     return {"critic_loss", "value_loss", "actor_loss", "q_mean", "pi_sq_mean", "tsallis_entropy", "policy_std"};
   }
 
-  static void add_diagnostics(const Stats& stats, Diagnostics& diag) {
-    int i = 0;
-    diag.add(i++, stats.critic_loss);
-    diag.add(i++, stats.value_loss);
-    diag.add(i++, stats.actor_loss);
-    diag.add(i++, stats.q_mean);
-    diag.add(i++, stats.pi_sq_mean);
-    diag.add(i++, stats.tsallis);
-    diag.add(i++, stats.policy_std);
+  static void add_diagnostics(const Settings&, const Stats& stats, int64_t /*env_step*/, Diagnostics& diag) {
+    diag.add("critic_loss", stats.critic_loss);
+    diag.add("value_loss", stats.value_loss);
+    diag.add("actor_loss", stats.actor_loss);
+    diag.add("q_mean", stats.q_mean);
+    diag.add("pi_sq_mean", stats.pi_sq_mean);
+    diag.add("tsallis_entropy", stats.tsallis);
+    diag.add("policy_std", stats.policy_std);
   }
 
   template <typename Column>
@@ -47,7 +46,7 @@ struct SpacTraits {
 
 std::unique_ptr<Agent> make_spac_agent(const SpacSettings& settings, const Space& obs, const Space& act, uint64_t seed) {
   settings.validate();
-  return std::make_unique<UniformReplayAgent<SpacTraits>>(settings, obs, act, seed);
+  return std::make_unique<ReplayAgent<SpacTraits>>(settings, obs, act, seed);
 }
 
 }  // namespace rlrepro::algos
