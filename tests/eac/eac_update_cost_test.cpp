@@ -41,14 +41,16 @@ TEST(EacUpdateCost, CountsEveryGemmOfTheFiveNetworksAndBothModels) {
       forward_flops(model) + full_backward(model)                                   // J_P (eq. 12)
       + forward_flops(pi) + forward_flops(model) + forward_flops(inverse)          // u, s^, p_chi(u|s, s^)
       + 2 * forward_flops(q)                                                        // Q_1, Q_2 at a~
-      + 2 * input_backward(q, act) + input_backward(inverse, obs) + input_backward(model, act)  // dJ_pi/da~
+      // dJ_pi/da~: each sample's gradient passes through its minimum critic only, so the two critics'
+      // action-gradient passes cover the B columns once between them
+      + input_backward(q, act) + input_backward(inverse, obs) + input_backward(model, act)
       + full_backward(pi)                                                           // J_pi (eq. 13)
       + full_backward(inverse)                                                      // J_p (eq. 14)
       + forward_flops(v) + full_backward(v) + forward_flops(v)                      // J_V, Vbar(s')
       + 2 * (forward_flops(q) + full_backward(q));                                  // J_Q_1, J_Q_2
-  // By hand, per column: J_P 180 + 300; sampling 102 + 180 + 172 + 196; dJ_pi/da~ 2 * 68 + 136 + 144;
-  // policy 174; inverse 272; V 78 + 126 + 78; critics 2 * 244: 2762.
-  EXPECT_DOUBLE_EQ(per_column, 2762.0);
+  // By hand, per column: J_P 180 + 300; sampling 102 + 180 + 172 + 196; dJ_pi/da~ 68 + 136 + 144;
+  // policy 174; inverse 272; V 78 + 126 + 78; critics 2 * 244: 2694.
+  EXPECT_DOUBLE_EQ(per_column, 2694.0);
   EXPECT_DOUBLE_EQ(core.update_cost(B).flops(), per_column * B);
 }
 
@@ -59,8 +61,9 @@ TEST(EacUpdateCost, OneCriticDropsTheSecondCriticsPasses) {
   EacCore<double> twin(s, obs, act, B, init);
   s.twin_q = false;
   EacCore<double> single(s, obs, act, B, init);
-  // Q 5-5-4-1: forward 98 at a~, action gradient 48 + 20, and its own loss 98 + 98 + 48, per column.
-  EXPECT_DOUBLE_EQ(twin.update_cost(B).flops() - single.update_cost(B).flops(), (98.0 + 68.0 + 244.0) * B);
+  // Q 5-5-4-1: forward 98 at a~ and its own loss 98 + 98 + 48, per column; the action gradient (48 + 20)
+  // runs once per column with one critic or two.
+  EXPECT_DOUBLE_EQ(twin.update_cost(B).flops() - single.update_cost(B).flops(), (98.0 + 244.0) * B);
 }
 
 }  // namespace

@@ -7,8 +7,6 @@
 #include "core/error.hpp"
 #include "distributions/log_std_bounds.hpp"
 #include "distributions/standard_normal.hpp"
-#include "nn/init.hpp"
-#include "optim/target_update.hpp"
 
 namespace rlrepro::algos {
 
@@ -16,24 +14,13 @@ template <typename T>
 EacCore<T>::EacCore(const EacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng)
     : s_(settings), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
       policy_((s_.validate(), obs_dim), action_dim, s_.hidden, init_rng, T(s_.log_std_min), T(s_.log_std_max)),
+      // Initial weights in the order policy, critics, V, transition, inverse, as before the components existed.
+      critics_({.count = s_.twin_q ? 2 : 1, .hidden = s_.hidden, .lr = s_.lr, .targets = false, .keys = CriticKeys::Indexed},
+               obs_dim, action_dim, max_batch, init_rng),
+      value_(obs_dim, s_.hidden, s_.lr, max_batch, init_rng),
       policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
-      v_opt_(0, optim::AdamConfig{.lr = s_.lr}),
       transition_opt_(0, optim::AdamConfig{.lr = s_.model_lr}),
       inverse_opt_(0, optim::AdamConfig{.lr = s_.model_lr}) {
-  if (max_batch <= 0) fail("eac: max_batch must be positive, got ", max_batch);
-  const int critics = s_.twin_q ? 2 : 1;
-  for (int l = 0; l < critics; ++l) {
-    q_.emplace_back(obs_dim, action_dim, s_.hidden, init_rng);
-    q_opt_.emplace_back(q_.back().net().param_count(), optim::AdamConfig{.lr = s_.lr});
-    q_pass_.push_back(q_.back().make_pass(max_batch));
-    q_sa_.push_back(nn::RowVec<T>::Zero(max_batch));
-  }
-  v_ = nn::make_mlp<T>(obs_dim, s_.hidden, 1, nn::Activation::ReLU);
-  nn::init_pytorch_default(v_, init_rng);
-  v_target_ = v_;
-  v_opt_ = optim::Adam<T>(v_.param_count(), optim::AdamConfig{.lr = s_.lr});
-  v_ws_ = v_.make_workspace(max_batch);
-  v_target_ws_ = v_target_.make_workspace(max_batch);
   const T lo = T(s_.model_log_std_min), hi = T(s_.model_log_std_max);
   transition_ = GaussianModel<T>(obs_dim, action_dim, obs_dim, s_.model_hidden, init_rng, lo, hi,
                                  s_.transition_predicts_delta, s_.transition_log_std_bound == "soft");
@@ -42,14 +29,12 @@ EacCore<T>::EacCore(const EacSettings& settings, int obs_dim, int action_dim, in
   inverse_opt_ = optim::Adam<T>(inverse_.net().param_count(), optim::AdamConfig{.lr = s_.model_lr});
 
   pi_pass_ = policy_.make_pass(max_batch);
-  v_ws_ = v_.make_workspace(max_batch);
   replay_pass_ = transition_.make_pass(max_batch);
   imagined_pass_ = transition_.make_pass(max_batch);
   inverse_pass_ = inverse_.make_pass(max_batch);
   eps_ = daction_ = daction_l_ = du_ = nn::Mat<T>::Zero(action_dim, max_batch);
   eta_ = ds_hat_ = nn::Mat<T>::Zero(obs_dim, max_batch);
-  f_ = log_pi_ = min_q_ = y_ = dq_ = dlogp_ = v_grad_ = nn::RowVec<T>::Zero(max_batch);
-  argmin_.assign(max_batch, 0);
+  f_ = log_pi_ = min_q_ = y_ = dlogp_ = nn::RowVec<T>::Zero(max_batch);
 }
 
 template <typename T>
@@ -82,14 +67,7 @@ void EacCore<T>::sample_empowerment(const nn::ConstMatRef<T>& obs, const nn::Con
                  T(0.5) * T(action_dim_) * log_2pi;
     f_(i) = inverse_pass_.logp(i) - log_pi_(i);
   }
-  for (size_t l = 0; l < q_.size(); ++l) {
-    const auto q = q_[l].forward(obs, action, q_pass_[l]);
-    for (Eigen::Index i = 0; i < B; ++i)
-      if (l == 0 || q(0, i) < min_q_(i)) {
-        min_q_(i) = q(0, i);
-        argmin_[i] = static_cast<int>(l);
-      }
-  }
+  critics_.min_q(obs, action, min_q_);
   sampled_batch_ = static_cast<int>(B);
 }
 
@@ -100,13 +78,8 @@ T EacCore<T>::actor_loss_and_grad(const EacBatch<T>& b) {
   policy_.net().zero_grad();
   const T beta = T(s_.beta);
   auto da = daction_.leftCols(B);
-  da.setZero();
   // Through the min of the critics: each sample's gradient passes through its minimum critic.
-  for (size_t l = 0; l < q_.size(); ++l) {
-    for (Eigen::Index i = 0; i < B; ++i) dq_(i) = argmin_[i] == int(l) ? T(-1) / T(B) : T(0);
-    q_[l].action_gradient(q_pass_[l], dq_.head(B), daction_l_.leftCols(B));
-    da += daction_l_.leftCols(B);
-  }
+  critics_.min_action_gradient(T(-1) / T(B), da);
   // Through p_chi: its density of u and its input s^ (chi's gradients untouched).
   const auto u = pi_pass_.pre_tanh.leftCols(B);
   dlogp_.head(B).setConstant(-beta / T(B));
@@ -150,53 +123,29 @@ template <typename T>
 T EacCore<T>::value_loss_and_grad(const EacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
   if (sampled_batch_ != B) fail("eac: value_loss_and_grad needs sample_empowerment on the same batch first");
-  v_.zero_grad();
-  const auto v = v_.forward(b.obs, v_ws_);
   const T beta = T(s_.beta);
-  T loss = T(0);
-  for (Eigen::Index i = 0; i < B; ++i) {
-    const T delta = v(0, i) - (min_q_(i) + beta * f_(i));  // eq. 9, pre-update networks
-    loss += T(0.5) * delta * delta;
-    v_grad_(i) = delta / T(B);
-  }
-  v_.backward(v_ws_, v_grad_.head(B));
-  return loss / T(B);
+  // eq. 9, pre-update networks
+  return value_.loss_and_grad(b.obs, [&](Eigen::Index i) { return min_q_(i) + beta * f_(i); });
 }
 
 template <typename T>
 void EacCore<T>::compute_q_target(const EacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
-  const auto vbar = v_target_.forward(b.next_obs, v_target_ws_);
+  const auto vbar = value_.bootstrap(b.next_obs);
   const T gamma = T(s_.gamma), scale = T(s_.reward_scale);
   for (Eigen::Index i = 0; i < B; ++i) y_(i) = scale * b.reward(i) + gamma * (T(1) - b.terminated(i)) * vbar(0, i);
 }
 
 template <typename T>
 T EacCore<T>::critic_loss_and_grad(const EacBatch<T>& b) {
-  const Eigen::Index B = b.obs.cols();
-  T total = T(0);
-  for (size_t l = 0; l < q_.size(); ++l) {
-    q_[l].net().zero_grad();
-    const auto q = q_[l].forward(b.obs, b.action, q_pass_[l]);
-    T loss = T(0);
-    for (Eigen::Index i = 0; i < B; ++i) {
-      const T delta = q(0, i) - y_(i);
-      loss += T(0.5) * delta * delta;
-      dq_(i) = delta / T(B);
-      q_sa_[l](i) = q(0, i);
-    }
-    q_[l].backward_params(q_pass_[l], dq_.head(B));
-    total += loss / T(B);
-  }
-  return total;
+  return critics_.td_loss_and_grad(b.obs, b.action, y_);
 }
 
 template <typename T>
 void EacCore<T>::check_parameters() const {
   require_all_finite(policy_.net().params(), "actor parameters");
-  static const char* names[] = {"critic 1 parameters", "critic 2 parameters"};
-  for (size_t l = 0; l < q_.size(); ++l) require_all_finite(q_[l].net().params(), names[l]);
-  require_all_finite(v_.params(), "value network parameters");
+  critics_.check_parameters();
+  value_.check_parameters();
   require_all_finite(transition_.net().params(), "transition model parameters");
   require_all_finite(inverse_.net().params(), "inverse-dynamics model parameters");
 }
@@ -221,11 +170,11 @@ void EacCore<T>::update(const EacBatch<T>& b, Rng& noise, EacUpdateStats& st) {
   require_finite(double(critic_loss), "critic loss");
 
   policy_opt_.step(policy_.net().params(), policy_.net().grads());
-  v_opt_.step(v_.params(), v_.grads());
-  for (size_t l = 0; l < q_.size(); ++l) q_opt_[l].step(q_[l].net().params(), q_[l].net().grads());
+  value_.step();
+  critics_.step();
   transition_opt_.step(transition_.net().params(), transition_.net().grads());
   inverse_opt_.step(inverse_.net().params(), inverse_.net().grads());
-  optim::soft_update(v_target_.params(), v_.params(), s_.tau);
+  value_.soft_update_target(s_.tau);
   check_parameters();
 
   st.critic_loss = double(critic_loss);
@@ -233,15 +182,14 @@ void EacCore<T>::update(const EacBatch<T>& b, Rng& noise, EacUpdateStats& st) {
   st.value_loss = double(value_loss);
   st.transition_loss = double(transition_loss);
   st.inverse_loss = double(inverse_loss);
-  double f_sum = 0, logp_sum = 0, q_sum = 0;
+  double f_sum = 0, logp_sum = 0;
   for (Eigen::Index i = 0; i < B; ++i) {
     f_sum += double(f_(i));
     logp_sum += double(log_pi_(i));
-    for (size_t l = 0; l < q_.size(); ++l) q_sum += double(q_sa_[l](i));
   }
   st.empowerment = f_sum / double(B);
   st.log_pi = logp_sum / double(B);
-  st.q_mean = q_sum / double(B * Eigen::Index(q_.size()));
+  st.q_mean = critics_.q_sa_mean(B);
 }
 
 template <typename T>
@@ -255,21 +203,16 @@ UpdateCost EacCore<T>::update_cost(int B) const {
   add_forward(pi, B, c);  // u, a~ ~ pi(s)
   add_forward(model, B, c);  // s^ ~ P_xi(.|s, a~)
   add_forward(inverse, B, c);  // p_chi(u|s, s^)
-  for (const auto& q : q_) add_forward(q.net(), B, c);  // Q_l(s, a~)
-  // dJ_pi/da~: every critic's action-gradient pass runs over all B columns (the columns of which it
-  // is not the minimum carry a zero gradient), then through p_chi into s^, P_xi into a~, and the policy.
-  for (const auto& q : q_) add_backward(q.net(), B, false, action_dim_, c);
+  critics_.add_forward_cost(B, c);  // Q_l(s, a~)
+  // dJ_pi/da~: through each sample's minimum critic (one pass of B columns in all), then through
+  // p_chi into s^, P_xi into a~, and the policy.
+  critics_.add_action_gradient_cost(B, c);
   add_backward(inverse, B, false, obs_dim_, c);
   add_backward(model, B, false, action_dim_, c);
   add_backward(pi, B, true, 0, c);
   add_backward(inverse, B, true, 0, c);  // J_p, on the forward pass above
-  add_forward(v_, B, c);  // J_V
-  add_backward(v_, B, true, 0, c);
-  add_forward(v_target_, B, c);  // Vbar(s')
-  for (const auto& q : q_) {  // J_Q_l
-    add_forward(q.net(), B, c);
-    add_backward(q.net(), B, true, 0, c);
-  }
+  value_.add_cost(B, c);      // J_V and Vbar(s')
+  critics_.add_td_cost(B, c);  // J_Q_l
   return c;
 }
 
@@ -277,13 +220,8 @@ template <typename T>
 void EacCore<T>::save(ArchiveWriter& w, const std::string& p) const {
   policy_.save(w, p + "policy.");
   policy_opt_.save(w, p + "policy_opt");
-  for (size_t l = 0; l < q_.size(); ++l) {
-    q_[l].save(w, cat(p, "q", l, "."));
-    q_opt_[l].save(w, cat(p, "q", l, "_opt"));
-  }
-  v_.save(w, p + "v.");
-  v_target_.save(w, p + "v_target.");
-  v_opt_.save(w, p + "v_opt");
+  critics_.save(w, p);
+  value_.save(w, p);
   transition_.save(w, p + "transition.");
   transition_opt_.save(w, p + "transition_opt");
   inverse_.save(w, p + "inverse.");
@@ -294,13 +232,8 @@ template <typename T>
 void EacCore<T>::load(const ArchiveReader& r, const std::string& p) {
   policy_.load(r, p + "policy.");
   policy_opt_.load(r, p + "policy_opt");
-  for (size_t l = 0; l < q_.size(); ++l) {
-    q_[l].load(r, cat(p, "q", l, "."));
-    q_opt_[l].load(r, cat(p, "q", l, "_opt"));
-  }
-  v_.load(r, p + "v.");
-  v_target_.load(r, p + "v_target.");
-  v_opt_.load(r, p + "v_opt");
+  critics_.load(r, p);
+  value_.load(r, p);
   transition_.load(r, p + "transition.");
   transition_opt_.load(r, p + "transition_opt");
   inverse_.load(r, p + "inverse.");

@@ -47,8 +47,9 @@
 #include <vector>
 
 #include "algos/common/gemm_cost.hpp"
-#include "algos/common/q_critic.hpp"
+#include "algos/common/critic_ensemble.hpp"
 #include "algos/common/squashed_gaussian_policy.hpp"
+#include "algos/common/state_value.hpp"
 #include "algos/eac/eac_settings.hpp"
 #include "algos/eac/gaussian_model.hpp"
 #include "optim/adam.hpp"
@@ -76,7 +77,7 @@ class EacCore {
   EacCore(const EacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng);
 
   const EacSettings& settings() const { return s_; }
-  int critic_count() const { return static_cast<int>(q_.size()); }
+  int critic_count() const { return critics_.size(); }
 
   // One full update: every loss and gradient, optimiser steps, target update, finiteness checks.
   void update(const EacBatch<T>& batch, Rng& noise, EacUpdateStats& stats);
@@ -96,9 +97,9 @@ class EacCore {
   const nn::RowVec<T>& q_target_values() const { return y_; }
 
   SquashedGaussianPolicy<T>& policy() { return policy_; }
-  QCritic<T>& critic(int l) { return q_[l]; }
-  nn::Sequential<T>& value() { return v_; }
-  nn::Sequential<T>& target_value() { return v_target_; }
+  QCritic<T>& critic(int l) { return critics_.critic(l); }
+  nn::Sequential<T>& value() { return value_.net(); }
+  nn::Sequential<T>& target_value() { return value_.target(); }
   GaussianModel<T>& transition() { return transition_; }
   GaussianModel<T>& inverse() { return inverse_; }
 
@@ -113,20 +114,15 @@ class EacCore {
   EacSettings s_;
   int obs_dim_, action_dim_, max_batch_;
   SquashedGaussianPolicy<T> policy_;
-  std::vector<QCritic<T>> q_;
-  nn::Sequential<T> v_, v_target_;
+  CriticEnsemble<T> critics_;
+  StateValue<T> value_;
   GaussianModel<T> transition_, inverse_;
-  optim::Adam<T> policy_opt_, v_opt_, transition_opt_, inverse_opt_;
-  std::vector<optim::Adam<T>> q_opt_;
+  optim::Adam<T> policy_opt_, transition_opt_, inverse_opt_;
 
   typename SquashedGaussianPolicy<T>::Pass pi_pass_;
-  std::vector<typename QCritic<T>::Pass> q_pass_;
-  typename nn::Sequential<T>::Workspace v_ws_, v_target_ws_;
   typename GaussianModel<T>::Pass replay_pass_, imagined_pass_, inverse_pass_;
   nn::Mat<T> eps_, eta_, daction_, daction_l_, ds_hat_, du_;
-  nn::RowVec<T> f_, log_pi_, min_q_, y_, dq_, dlogp_, v_grad_;
-  std::vector<nn::RowVec<T>> q_sa_;
-  std::vector<int> argmin_;
+  nn::RowVec<T> f_, log_pi_, min_q_, y_, dlogp_;
   int sampled_batch_ = 0;
 };
 

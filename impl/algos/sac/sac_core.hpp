@@ -24,8 +24,9 @@
 #include <vector>
 
 #include "algos/common/gemm_cost.hpp"
-#include "algos/common/q_critic.hpp"
+#include "algos/common/critic_ensemble.hpp"
 #include "algos/common/squashed_gaussian_policy.hpp"
+#include "algos/common/state_value.hpp"
 #include "algos/sac/sac_settings.hpp"
 #include "optim/adam.hpp"
 
@@ -50,7 +51,7 @@ class SacCore {
   SacCore(const SacSettings& settings, int obs_dim, int action_dim, int max_batch, Rng& init_rng);
 
   const SacSettings& settings() const { return s_; }
-  int critic_count() const { return static_cast<int>(q_.size()); }
+  int critic_count() const { return critics_.size(); }
   double alpha() const;
   double target_entropy() const { return s_.target_entropy_per_dim * action_dim_; }
 
@@ -72,10 +73,10 @@ class SacCore {
   double log_alpha_grad() const { return log_alpha_grad_; }
 
   SquashedGaussianPolicy<T>& policy() { return policy_; }
-  QCritic<T>& critic(int l) { return q_[l]; }
-  QCritic<T>& target_critic(int l) { return q_target_[l]; }
-  nn::Sequential<T>& value() { return v_; }
-  nn::Sequential<T>& target_value() { return v_target_; }
+  QCritic<T>& critic(int l) { return critics_.critic(l); }
+  QCritic<T>& target_critic(int l) { return critics_.target(l); }
+  nn::Sequential<T>& value() { return value_.net(); }
+  nn::Sequential<T>& target_value() { return value_.target(); }
   T& log_alpha() { return log_alpha_(0); }
 
   UpdateCost update_cost(int batch) const;
@@ -84,29 +85,20 @@ class SacCore {
   void load(const ArchiveReader& r, const std::string& prefix);
 
  private:
-  void min_over_critics(std::vector<typename QCritic<T>::Pass>& passes, const nn::ConstMatRef<T>& obs,
-                        const nn::ConstMatRef<T>& action, nn::RowVec<T>& min_q, bool target);
   void check_parameters() const;
 
   SacSettings s_;
   int obs_dim_, action_dim_, max_batch_;
   SquashedGaussianPolicy<T> policy_;
-  std::vector<QCritic<T>> q_, q_target_;
-  nn::Sequential<T> v_, v_target_;  // v1 only
+  CriticEnsemble<T> critics_;  // v2: with Polyak targets
+  StateValue<T> value_;        // v1 only
   nn::Vec<T> log_alpha_, log_alpha_grad_vec_;  // size 1 (what Adam steps)
-  optim::Adam<T> policy_opt_;
-  std::vector<optim::Adam<T>> q_opt_;
-  optim::Adam<T> v_opt_, alpha_opt_;
+  optim::Adam<T> policy_opt_, alpha_opt_;
 
   typename SquashedGaussianPolicy<T>::Pass pi_pass_, next_pass_;
-  std::vector<typename QCritic<T>::Pass> q_pass_, q_target_pass_;
-  typename nn::Sequential<T>::Workspace v_ws_, v_target_ws_;
-  nn::RowVec<T> y_, min_q_, dq_, dlogp_, v_grad_;
-  std::vector<nn::RowVec<T>> y_own_, q_sa_;  // per critic: own target (eq. 23), Q_l(s, a)
-  std::vector<int> argmin_, columns_;
-  typename QCritic<T>::Pass subset_pass_;  // the samples where one critic is the minimum
-  nn::Mat<T> daction_, daction_l_;
-  nn::RowVec<T> dq_subset_;
+  nn::RowVec<T> y_, min_q_, dlogp_;
+  std::vector<nn::RowVec<T>> y_own_;  // per critic: the target through its own target network (eq. 23)
+  nn::Mat<T> daction_;
   std::vector<double> priority_;
   double log_alpha_grad_ = 0;
   double last_entropy_ = 0;

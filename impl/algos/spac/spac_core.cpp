@@ -5,8 +5,6 @@
 
 #include "algos/common/finite.hpp"
 #include "core/error.hpp"
-#include "nn/init.hpp"
-#include "optim/target_update.hpp"
 
 namespace rlrepro::algos {
 
@@ -15,23 +13,16 @@ SpacCore<T>::SpacCore(const SpacSettings& settings, int obs_dim, int action_dim,
     : s_(settings), obs_dim_(obs_dim), action_dim_(action_dim), max_batch_(max_batch),
       policy_((s_.validate(), obs_dim), action_dim, s_.policy_components(), s_.hidden, init_rng, T(s_.log_std_min),
               T(s_.log_std_max)),
-      q_(obs_dim, action_dim, s_.hidden, init_rng),
-      v_(nn::make_mlp<T>(obs_dim, s_.hidden, 1, nn::Activation::ReLU)),
-      policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
-      q_opt_(q_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
-      v_opt_(v_.param_count(), optim::AdamConfig{.lr = s_.lr}) {
-  if (max_batch <= 0) fail("spac: max_batch must be positive, got ", max_batch);
-  nn::init_pytorch_default(v_, init_rng);
-  v_target_ = v_;  // the target starts as a copy
+      // Initial weights in the order policy, Q, V, as before the components existed.
+      critics_({.count = 1, .hidden = s_.hidden, .lr = s_.lr, .targets = false, .keys = CriticKeys::Single}, obs_dim,
+               action_dim, max_batch, init_rng),
+      value_(obs_dim, s_.hidden, s_.lr, max_batch, init_rng),
+      policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}) {
   pi_pass_ = policy_.make_pass(max_batch);
   pi_second_ = policy_.make_pass(max_batch);
   pi_check_ = policy_.make_pass(max_batch);
-  q_pass_ = q_.make_pass(max_batch);
-  q_pi_pass_ = q_.make_pass(max_batch);
-  v_ws_ = v_.make_workspace(max_batch);
-  v_target_ws_ = v_target_.make_workspace(max_batch);
   clipped_ = nn::Mat<T>::Zero(action_dim, max_batch);
-  q_pi_ = baseline_ = v_s_ = y_ = q_sa_ = dv_ = dq_ = dlogp_ = dpisq_ = advantage_ = nn::RowVec<T>::Zero(max_batch);
+  q_pi_ = baseline_ = y_ = dlogp_ = dpisq_ = advantage_ = nn::RowVec<T>::Zero(max_batch);
 }
 
 template <typename T>
@@ -39,11 +30,11 @@ void SpacCore<T>::sample_actions(const SpacBatch<T>& b, Rng& noise) {
   const Eigen::Index B = b.obs.cols();
   policy_.sample(b.obs, noise, pi_pass_);
   clipped_.leftCols(B) = pi_pass_.action.leftCols(B).cwiseMax(T(-1)).cwiseMin(T(1));
-  q_pi_.head(B) = q_.forward(b.obs, clipped_.leftCols(B), q_pi_pass_);
+  critics_.min_q(b.obs, clipped_.leftCols(B), q_pi_);  // one critic: Q itself
   if (s_.baseline == "sample") {
     policy_.sample(b.obs, noise, pi_second_);
     clipped_.leftCols(B) = pi_second_.action.leftCols(B).cwiseMax(T(-1)).cwiseMin(T(1));
-    baseline_.head(B) = q_.forward(b.obs, clipped_.leftCols(B), q_pi_pass_);
+    critics_.min_q(b.obs, clipped_.leftCols(B), baseline_);
   }
 }
 
@@ -56,19 +47,7 @@ T SpacCore<T>::regulariser(const typename SpacPolicy<T>::Pass& pass, Eigen::Inde
 
 template <typename T>
 T SpacCore<T>::value_loss_and_grad(const SpacBatch<T>& b) {
-  const Eigen::Index B = b.obs.cols();
-  v_.zero_grad();
-  const auto v = v_.forward(b.obs, v_ws_);
-  T loss = T(0);
-  for (Eigen::Index i = 0; i < B; ++i) {
-    v_s_(i) = v(0, i);
-    const T target = q_pi_(i) + regulariser(pi_pass_, i);
-    const T delta = v(0, i) - target;
-    loss += T(0.5) * delta * delta;
-    dv_(i) = delta / T(B);
-  }
-  v_.backward(v_ws_, dv_.head(B));
-  return loss / T(B);
+  return value_.loss_and_grad(b.obs, [&](Eigen::Index i) { return q_pi_(i) + regulariser(pi_pass_, i); });
 }
 
 // Tsallis: the likelihood-ratio term of E_a[Q] with the closed-form regulariser's own gradient
@@ -82,9 +61,10 @@ T SpacCore<T>::actor_loss_and_grad(const SpacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
   const bool shannon = s_.shannon();
   const T half_alpha = T(0.5 * s_.alpha);
+  const nn::RowVec<T>& v_s = value_.values();  // V(s) before this update
   for (Eigen::Index i = 0; i < B; ++i) {
     T base = T(0);
-    if (s_.baseline == "value") base = shannon ? v_s_(i) : v_s_(i) - regulariser(pi_pass_, i);
+    if (s_.baseline == "value") base = shannon ? v_s(i) : v_s(i) - regulariser(pi_pass_, i);
     else if (s_.baseline == "sample") base = shannon ? baseline_(i) + regulariser(pi_second_, i) : baseline_(i);
     advantage_(i) = q_pi_(i) + (shannon ? regulariser(pi_pass_, i) : T(0)) - base;
     dlogp_(i) = -advantage_(i) / T(B);
@@ -113,32 +93,21 @@ T SpacCore<T>::actor_surrogate(const SpacBatch<T>& b) {
 template <typename T>
 void SpacCore<T>::compute_q_target(const SpacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
-  const auto vbar = v_target_.forward(b.next_obs, v_target_ws_);
+  const auto vbar = value_.bootstrap(b.next_obs);
   const T gamma = T(s_.gamma);
   for (Eigen::Index i = 0; i < B; ++i) y_(i) = b.reward(i) + gamma * (T(1) - b.terminated(i)) * vbar(0, i);
 }
 
 template <typename T>
 T SpacCore<T>::critic_loss_and_grad(const SpacBatch<T>& b) {
-  const Eigen::Index B = b.obs.cols();
-  q_.net().zero_grad();
-  const auto q = q_.forward(b.obs, b.action, q_pass_);
-  T loss = T(0);
-  for (Eigen::Index i = 0; i < B; ++i) {
-    const T delta = q(0, i) - y_(i);
-    loss += T(0.5) * delta * delta;
-    dq_(i) = delta / T(B);
-    q_sa_(i) = q(0, i);
-  }
-  q_.backward_params(q_pass_, dq_.head(B));
-  return loss / T(B);
+  return critics_.td_loss_and_grad(b.obs, b.action, y_);
 }
 
 template <typename T>
 void SpacCore<T>::check_parameters() const {
   require_all_finite(policy_.net().params(), "actor parameters");
-  require_all_finite(q_.net().params(), "critic parameters");
-  require_all_finite(v_.params(), "value network parameters");
+  critics_.check_parameters();
+  value_.check_parameters();
 }
 
 template <typename T>
@@ -154,14 +123,13 @@ void SpacCore<T>::update(const SpacBatch<T>& b, Rng& noise, SpacUpdateStats& st)
   const T critic_loss = critic_loss_and_grad(b);
   require_finite(double(critic_loss), "critic loss");
   policy_opt_.step(policy_.net().params(), policy_.net().grads());
-  v_opt_.step(v_.params(), v_.grads());
-  q_opt_.step(q_.net().params(), q_.net().grads());
-  optim::soft_update(v_target_.params(), v_.params(), s_.tau);
+  value_.step();
+  critics_.step();
+  value_.soft_update_target(s_.tau);
   check_parameters();
 
-  double q_sum = 0, obj = 0, pisq = 0, q_pi = 0;
+  double obj = 0, pisq = 0, q_pi = 0;
   for (Eigen::Index i = 0; i < B; ++i) {
-    q_sum += double(q_sa_(i));
     q_pi += double(q_pi_(i));
     pisq += double(pi_pass_.pi_sq(i));
   }
@@ -177,7 +145,7 @@ void SpacCore<T>::update(const SpacBatch<T>& b, Rng& noise, SpacUpdateStats& st)
   st.value_loss = double(value_loss);
   st.actor_loss = -obj;
   require_finite(st.actor_loss, "actor loss");
-  st.q_mean = q_sum / double(B);
+  st.q_mean = critics_.q_sa_mean(B);
   st.pi_sq_mean = pisq / double(B);
   st.tsallis = 0.5 * (1.0 - st.pi_sq_mean);
   st.policy_std = std_sum / double(B * ls);
@@ -188,17 +156,14 @@ UpdateCost SpacCore<T>::update_cost(int B) const {
   UpdateCost c;
   const auto& pi = policy_.net();
   add_forward(pi, B, c);            // a ~ pi(s)
-  add_forward(q_.net(), B, c);      // Q(s, clip(a))
+  critics_.add_forward_cost(B, c);  // Q(s, clip(a))
   if (s_.baseline == "sample") {
     add_forward(pi, B, c);
-    add_forward(q_.net(), B, c);
+    critics_.add_forward_cost(B, c);
   }
-  add_forward(v_, B, c);            // V(s)
-  add_backward(v_, B, true, 0, c);
+  value_.add_cost(B, c);            // V(s) and its gradient, Vbar(s')
   add_backward(pi, B, true, 0, c);  // likelihood-ratio + regulariser gradient
-  add_forward(v_target_, B, c);     // Vbar(s')
-  add_forward(q_.net(), B, c);      // Q(s, a)
-  add_backward(q_.net(), B, true, 0, c);
+  critics_.add_td_cost(B, c);       // Q(s, a) and its gradient
   return c;
 }
 
@@ -206,22 +171,16 @@ template <typename T>
 void SpacCore<T>::save(ArchiveWriter& w, const std::string& p) const {
   policy_.save(w, p + "policy.");
   policy_opt_.save(w, p + "policy_opt");
-  q_.save(w, p + "q.");
-  q_opt_.save(w, p + "q_opt");
-  v_.save(w, p + "v.");
-  v_target_.save(w, p + "v_target.");
-  v_opt_.save(w, p + "v_opt");
+  critics_.save(w, p);
+  value_.save(w, p);
 }
 
 template <typename T>
 void SpacCore<T>::load(const ArchiveReader& r, const std::string& p) {
   policy_.load(r, p + "policy.");
   policy_opt_.load(r, p + "policy_opt");
-  q_.load(r, p + "q.");
-  q_opt_.load(r, p + "q_opt");
-  v_.load(r, p + "v.");
-  v_target_.load(r, p + "v_target.");
-  v_opt_.load(r, p + "v_opt");
+  critics_.load(r, p);
+  value_.load(r, p);
 }
 
 template class SpacCore<float>;

@@ -72,7 +72,8 @@
 #include <vector>
 
 #include "algos/common/gemm_cost.hpp"
-#include "algos/common/q_critic.hpp"
+#include "algos/common/critic_ensemble.hpp"
+#include "algos/common/state_value.hpp"
 #include "algos/spac/spac_policy.hpp"
 #include "algos/spac/spac_settings.hpp"
 #include "optim/adam.hpp"
@@ -115,9 +116,9 @@ class SpacCore {
   T actor_surrogate(const SpacBatch<T>& batch);
 
   SpacPolicy<T>& policy() { return policy_; }
-  QCritic<T>& critic() { return q_; }
-  nn::Sequential<T>& value() { return v_; }
-  nn::Sequential<T>& target_value() { return v_target_; }
+  QCritic<T>& critic() { return critics_.critic(0); }
+  nn::Sequential<T>& value() { return value_.net(); }
+  nn::Sequential<T>& target_value() { return value_.target(); }
   const nn::RowVec<T>& q_target_values() const { return y_; }
 
   UpdateCost update_cost(int batch) const;
@@ -131,15 +132,13 @@ class SpacCore {
   SpacSettings s_;
   int obs_dim_, action_dim_, max_batch_;
   SpacPolicy<T> policy_;
-  QCritic<T> q_;
-  nn::Sequential<T> v_, v_target_;
-  optim::Adam<T> policy_opt_, q_opt_, v_opt_;
+  CriticEnsemble<T> critics_;  // one Q network (the paper's)
+  StateValue<T> value_;
+  optim::Adam<T> policy_opt_;
 
   typename SpacPolicy<T>::Pass pi_pass_, pi_second_, pi_check_;
-  typename QCritic<T>::Pass q_pass_, q_pi_pass_;
-  typename nn::Sequential<T>::Workspace v_ws_, v_target_ws_;
   nn::Mat<T> clipped_;                              // clip(a_b) (action_dim x max_batch)
-  nn::RowVec<T> q_pi_, baseline_, v_s_, y_, q_sa_, dv_, dq_, dlogp_, dpisq_, advantage_;
+  nn::RowVec<T> q_pi_, baseline_, y_, dlogp_, dpisq_, advantage_;
 };
 
 extern template class SpacCore<float>;

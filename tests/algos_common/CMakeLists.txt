@@ -1,0 +1,1 @@
+rlrepro_gtest(algos_common LIBS rlrepro_algos)
