@@ -96,7 +96,7 @@ json aggregate_summary(const Reference& ref, const std::string& budget, const Sa
     std::set<std::pair<std::string, std::string>> pairs;
     for (const auto& c : ref.claims) {
       if (c.kind != ClaimKind::compare || c.metric != "final_return" || !c.not_evaluated.empty() ||
-          c.direction == "lower" || !c.versus_envs.empty())
+          c.direction == Direction::lower || !c.versus_envs.empty())
         continue;
       std::vector<std::pair<std::string, std::string>> cp = c.pairs;
       for (const auto& w : c.worse) cp.push_back({c.better, w});

@@ -135,7 +135,7 @@ bool signed_pair(const Claim& c, const std::string& a, const GroupSample& sa, co
                               "; at least 2 each)");
     return false;
   }
-  const double sign = c.direction == "lower" ? -1.0 : 1.0;
+  const double sign = c.direction == Direction::lower ? -1.0 : 1.0;
   for (double v : sa.values) x.push_back(sign * v);
   for (double v : sb.values) y.push_back(sign * v);
   return true;
@@ -150,7 +150,7 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
   const GroupSample sb = source(better, env, m);
   const GroupSample sw = source(worse, worse_env, m);
   Row row;
-  const char* rel = c.direction == "lower" ? " < " : " > ";
+  const char* rel = c.direction == Direction::lower ? " < " : " > ";
   const std::string on_b = versus_env.empty() ? "" : " on " + env, on_w = versus_env.empty() ? "" : " on " + worse_env;
   row.j = {{"env", env},
            {"label", better + on_b + rel + worse + on_w},
@@ -158,7 +158,7 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
            {"worse", sample_json(ref, c.id, worse, worse_env, sw)},
            {"test", c.test}};
   if (!versus_env.empty()) row.j["versus_env"] = versus_env;
-  const std::string rel_word = c.direction == "lower" ? "lower than " : "higher than ";
+  const std::string rel_word = c.direction == Direction::lower ? "lower than " : "higher than ";
   row.phrase_group = better;
   row.other_group = worse;
   row.subject = label_of(ref, better) + on_b;
@@ -170,9 +170,9 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
   row.worse_env = worse_env;
   row.comparison_key = cat(m.metric, "|", m.final_k, "|", m.threshold ? number_text(*m.threshold) : "", "|",
                            m.window ? cat(m.window->first, "-", m.window->second) : "", "|", m.column, "|",
-                           c.direction, "|", better, "|", env, "|", worse, "|", worse_env);
+                           c.direction ? to_string(*c.direction) : "", "|", better, "|", env, "|", worse, "|", worse_env);
   {
-    const double sign = c.direction == "lower" ? -1.0 : 1.0;
+    const double sign = c.direction == Direction::lower ? -1.0 : 1.0;
     for (size_t i = 0; i < sb.values.size(); ++i) row.x_by_seed[sb.seeds[i]] = sign * sb.values[i];
     for (size_t i = 0; i < sw.values.size(); ++i) row.y_by_seed[sw.seeds[i]] = sign * sw.values[i];
   }
@@ -846,7 +846,7 @@ json claim_header(const Claim& c) {
   if (!c.column.empty()) j["column"] = c.column;  // the diagnostic column mean_q / loss_variance read
   if (c.window) j["window"] = {c.window->first, c.window->second};
   if (!c.test.empty()) j["test"] = c.test;
-  if (!c.direction.empty()) j["direction"] = c.direction;
+  if (c.direction) j["direction"] = to_string(*c.direction);
   if (!c.envs.empty()) j["envs"] = c.envs;
   if (c.kind != ClaimKind::count) j["require"] = c.require;
   j["groups"] = c.groups();

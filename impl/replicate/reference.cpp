@@ -435,9 +435,8 @@ void read_exclusions(TableReader& r, Claim& c) {
   }
 }
 
-Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
-  const std::string id_hint = t.contains("id") && t.get("id")->is_string() ? *t.get("id")->value<std::string>() : "";
-  TableReader r(t, file, id_hint.empty() ? cat("claim[", index, "]") : cat("claim[", index, "] (", id_hint, ")"));
+// The keys every claim has: id, says, where, kind, note.
+Claim read_claim_header(TableReader& r) {
   Claim c;
   c.line = r.line_of_table();
   c.id = r.string("id");
@@ -446,240 +445,256 @@ Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
   c.where = r.string("where");
   c.kind = parse_kind(r);
   c.note = r.string_or("note", "");
+  return c;
+}
+
+// A claim not evaluated here gives the reason; the keys that describe it for the reader are allowed
+// and not needed.
+void accept_descriptive_keys(TableReader& r) {
+  for (const std::string k : {"budgets", "envs", "metric", "test", "better", "worse", "pairs", "order", "group",
+                              "values", "check", "direction", "require", "op", "bound", "value_label", "stable",
+                              "sensitive", "groups", "margin", "margin_rel", "margin_of", "margin_floor_sd", "at_least",
+                              "at_most", "tolerance", "tolerance_rel", "threshold", "window", "column", "final_k",
+                              "origin", "better_rule", "exclude", "versus_envs"})
+    if (r.has(k)) r.node(k);
+}
+
+// What an empirical claim measures: budgets, envs, the metric and its parameters, and require.
+void read_measurement(TableReader& r, Claim& c) {
+  c.budgets = r.strings("budgets");
+  c.envs = r.strings("envs");
+  if (c.envs.empty()) r.fail_here("envs", "must not be empty");
+  c.metric = r.string("metric");
+  if (!is_known_metric(c.metric))
+    r.fail_here("metric", cat("'", c.metric,
+                              "' is not one of final_return, auc, steps_to_threshold, steps_to_converge, "
+                              "window_return, max_return, mean_q, loss_variance, return_jitter, peak_rss_mib, diagnostic:<column>"));
+  if (r.has("final_k")) c.final_k = static_cast<int>(r.positive_integer("final_k"));
+  if (c.metric == "steps_to_threshold") {
+    if (!r.has("threshold")) r.fail_at(nullptr, "threshold", "missing (required by metric steps_to_threshold)");
+    c.threshold = r.number("threshold");
+  } else if (r.has("threshold")) {
+    r.fail_here("threshold", "only metric steps_to_threshold takes a threshold");
+  }
+  if (c.metric == "window_return") {
+    if (!r.has("window")) r.fail_at(nullptr, "window", "missing (required by metric window_return: [first step, last step])");
+    const auto w = r.integers("window");
+    if (w.size() != 2 || w[0] < 0 || w[1] < w[0]) r.fail_here("window", "must be [first step, last step] with 0 <= first <= last");
+    c.window = std::make_pair(w[0], w[1]);
+  } else if (r.has("window")) {
+    r.fail_here("window", "only metric window_return takes a window");
+  }
+  if (c.metric == "mean_q" || c.metric == "loss_variance") {
+    c.column = r.string_or("column", c.metric == "mean_q" ? "q_mean" : "critic_loss");
+  } else if (r.has("column")) {
+    r.fail_here("column", "only metrics mean_q and loss_variance take a column");
+  }
+  if (c.kind == ClaimKind::count && r.has("require"))
+    r.fail_here("require", "kind count decides by at_least / at_most, not by require");
+  c.require = r.string_or("require", "all");
+  if (c.require != "all" && c.require != "any") r.fail_here("require", "must be \"all\" or \"any\"");
+}
+
+// higher | lower; metrics where less is better (steps, loss variance) default to lower.
+void read_direction(TableReader& r, Claim& c) {
+  const bool lower_default = c.metric == "steps_to_threshold" || c.metric == "steps_to_converge" || c.metric == "loss_variance";
+  const std::string d = r.string_or("direction", lower_default ? "lower" : "higher");
+  if (d != "higher" && d != "lower") r.fail_here("direction", "must be \"higher\" or \"lower\"");
+  c.direction = d == "lower" ? Direction::lower : Direction::higher;
+}
+
+// `pairs = [[a, b], ...]`; first and second name the two places in the messages ("better", "worse").
+void read_pairs(TableReader& r, Claim& c, const char* first, const char* second) {
+  const toml::node* n = r.node("pairs");
+  const auto* arr = n->as_array();
+  if (!arr || arr->empty()) r.fail_at(n, "pairs", cat("must be a non-empty array of [", first, ", ", second, "] pairs"));
+  for (const auto& p : *arr) {
+    const auto names = p.is_array() ? r.strings_of(&p, "pairs") : std::vector<std::string>{};
+    if (names.size() != 2) r.fail_at(&p, "pairs", cat("each pair must be [", first, " group, ", second, " group]"));
+    c.pairs.emplace_back(names[0], names[1]);
+  }
+}
+
+void read_equivalence(TableReader& r, Claim& c) {
+  if (r.has("pairs")) {
+    if (r.has("groups")) r.fail_here("pairs", "give either pairs or groups");
+    read_pairs(r, c, "first", "second");
+  } else {
+    const auto members = r.strings("groups");
+    if (members.size() < 2) r.fail_here("groups", "needs at least two groups (every pair is tested)");
+    for (size_t i = 0; i < members.size(); ++i)
+      for (size_t j = i + 1; j < members.size(); ++j) c.pairs.emplace_back(members[i], members[j]);
+  }
+  for (const auto& [a, b] : c.pairs)
+    if (a == b) r.fail_here(r.has("pairs") ? "pairs" : "groups", cat("compares group '", a, "' with itself"));
+  if (r.has("margin") && r.node("margin")->is_table()) {
+    for (const auto& [k, v] : r.table("margin")) {
+      if (!v.is_number() || !(*v.value<double>() > 0))
+        r.fail_at(&v, cat("margin.", k.str()), "must be a positive number");
+      const std::string env(k.str());
+      if (std::find(c.envs.begin(), c.envs.end(), env) == c.envs.end())
+        r.fail_at(&v, cat("margin.", env), "names an env that is not in `envs`");
+      c.margins[env] = *v.value<double>();
+    }
+    for (const auto& env : c.envs)
+      if (!c.margins.count(env)) r.fail_here("margin", cat("has no margin for env ", env, " of `envs`"));
+  } else {
+    c.margin = r.optional_number("margin");
+  }
+  c.margin_rel = r.optional_number("margin_rel");
+  const bool absolute = c.margin || !c.margins.empty();
+  if (absolute && c.margin_rel) r.fail_here("margin_rel", "give either margin or margin_rel");
+  if (!absolute && !c.margin_rel)
+    r.fail_at(nullptr, "margin", "missing (an equivalence claim needs margin or margin_rel)");
+  if ((c.margin && !(*c.margin > 0)) || (c.margin_rel && !(*c.margin_rel > 0)))
+    r.fail_here(c.margin ? "margin" : "margin_rel", "must be positive");
+  read_origin(r, c, c.margin_rel.has_value(), "margin_rel");
+  if (r.has("margin_of")) {
+    const std::string of = r.string("margin_of");
+    if (of != "pair" && of != "second") r.fail_here("margin_of", cat("'", of, "' is not pair or second"));
+    if (!c.margin_rel) r.fail_here("margin_of", "only a relative margin (margin_rel) is measured from a group");
+    c.margin_of_second = of == "second";
+  }
+  if (r.has("margin_floor_sd")) {
+    c.margin_floor_sd = r.number("margin_floor_sd");
+    if (!(c.margin_floor_sd >= 0) || !std::isfinite(c.margin_floor_sd)) r.fail_here("margin_floor_sd", "must be >= 0");
+    if (!c.margin_of_second) r.fail_here("margin_floor_sd", "needs margin_of = \"second\" (the group whose spread it is)");
+  }
+  read_direction(r, c);
+}
+
+void read_count(TableReader& r, Claim& c) {
+  const std::vector<std::string> better = r.string_or_strings("better");
+  c.worse = r.string_or_strings("worse");
+  if (better.empty()) r.fail_here("better", "must name at least one group");
+  if (c.worse.empty()) r.fail_here("worse", "must name at least one group");
+  const std::string rule = r.string_or("better_rule", better.size() > 1 ? "" : "one");
+  if (better.size() > 1 && rule != "any")
+    r.fail_at(nullptr, "better_rule", "several `better` groups need better_rule = \"any\" (one of them beats every worse group)");
+  if (better.size() == 1 && rule != "one") r.fail_here("better_rule", "applies only to several `better` groups");
+  c.better = better.front();
+  if (better.size() > 1) c.better_set = better;
+  for (const auto& b : better)
+    for (const auto& w : c.worse) c.pairs.emplace_back(b, w);
+  if (r.has("at_least") == r.has("at_most"))
+    r.fail_at(r.has("at_least") ? r.node("at_least") : nullptr, "at_least",
+              "give exactly one of at_least and at_most");
+  const int n = static_cast<int>(c.envs.size());
+  if (r.has("at_least")) {
+    const int64_t k = r.integer("at_least");
+    if (k < 1 || k > n) r.fail_here("at_least", cat("must lie in 1..", n, " (the number of envs), got ", k));
+    c.at_least = static_cast<int>(k);
+  } else {
+    const int64_t k = r.integer("at_most");
+    if (k < 0 || k >= n) r.fail_here("at_most", cat("must lie in 0..", n - 1, " (fewer than the envs), got ", k));
+    c.at_most = static_cast<int>(k);
+  }
+  read_direction(r, c);
+}
+
+void read_compare(TableReader& r, Claim& c) {
+  if (r.has("pairs")) {
+    if (r.has("better") || r.has("worse")) r.fail_here("pairs", "give either pairs or better/worse");
+    read_pairs(r, c, "better", "worse");
+  } else {
+    c.better = r.string("better");
+    c.worse = r.string_or_strings("worse");
+    if (c.worse.empty()) r.fail_here("worse", "must name at least one group");
+    for (const auto& w : c.worse) c.pairs.emplace_back(c.better, w);
+  }
+  read_direction(r, c);
+  if (r.has("versus_envs")) {
+    c.versus_envs = r.strings("versus_envs");
+    if (c.versus_envs.empty()) r.fail_here("versus_envs", "must not be empty");
+    for (const auto& v : c.versus_envs)
+      if (std::find(c.envs.begin(), c.envs.end(), v) != c.envs.end())
+        r.fail_here("versus_envs", cat("names ", v, ", which is also in `envs`"));
+  }
+}
+
+void read_ranking(TableReader& r, Claim& c) {
+  const toml::node* n = r.node("order");
+  if (!n) r.fail_at(nullptr, "order", "missing (required by kind ranking)");
+  const auto* arr = n->as_array();
+  if (!arr || arr->size() < 2) r.fail_at(n, "order", "must be an array of at least two tiers (groups or arrays of groups)");
+  for (const auto& tier : *arr) {
+    if (tier.is_string()) c.order.push_back({*tier.value<std::string>()});
+    else if (tier.is_array()) {
+      auto names = r.strings_of(&tier, "order");
+      if (names.empty()) r.fail_at(&tier, "order", "a tier must not be empty");
+      c.order.push_back(std::move(names));
+    } else {
+      r.fail_at(&tier, "order", "each tier must be a group name or an array of group names");
+    }
+  }
+  read_direction(r, c);
+}
+
+void read_value(TableReader& r, Claim& c) {
+  c.group = r.string("group");
+  for (const auto& [k, v] : r.table("values")) {
+    if (!v.is_number()) r.fail_at(&v, cat("values.", k.str()), "must be a number");
+    c.values[std::string(k.str())] = *v.value<double>();
+  }
+  for (const auto& env : c.envs)
+    if (!c.values.count(env)) r.fail_here("values", cat("has no value for env ", env, " of `envs`"));
+  for (const auto& [env, v] : c.values)
+    if (std::find(c.envs.begin(), c.envs.end(), env) == c.envs.end())
+      r.fail_here("values", cat("gives a value for ", env, ", which is not in `envs`"));
+  c.value_label = r.string_or("value_label", "the paper");
+  c.tolerance = r.optional_number("tolerance");
+  c.tolerance_rel = r.optional_number("tolerance_rel");
+  if (c.tolerance && c.tolerance_rel) r.fail_here("tolerance_rel", "give either tolerance or tolerance_rel");
+  if ((c.tolerance && *c.tolerance <= 0) || (c.tolerance_rel && *c.tolerance_rel <= 0))
+    r.fail_here(c.tolerance ? "tolerance" : "tolerance_rel", "must be positive");
+  if (c.test == "equivalence" && !c.tolerance && !c.tolerance_rel)
+    r.fail_at(nullptr, "tolerance", "missing (test equivalence needs tolerance or tolerance_rel)");
+  if (c.test == "ci_contains" && (c.tolerance || c.tolerance_rel)) c.test = "equivalence";
+  read_origin(r, c, c.tolerance_rel.has_value(), "tolerance_rel");
+}
+
+void read_threshold(TableReader& r, Claim& c) {
+  c.group = r.string("group");
+  c.op = r.string("op");
+  if (c.op != ">" && c.op != "<") r.fail_here("op", "must be \">\" or \"<\"");
+  c.bound = r.number("bound");
+}
+
+void read_sensitivity(TableReader& r, Claim& c) {
+  c.stable = r.strings("stable");
+  c.sensitive = r.strings("sensitive");
+  if (c.stable.size() < 2) r.fail_here("stable", "needs at least two groups (one per coefficient)");
+  if (c.sensitive.size() < 2) r.fail_here("sensitive", "needs at least two groups (one per coefficient)");
+}
+
+Claim read_claim(const toml::table& t, const std::string& file, size_t index) {
+  const std::string id_hint = t.contains("id") && t.get("id")->is_string() ? *t.get("id")->value<std::string>() : "";
+  TableReader r(t, file, id_hint.empty() ? cat("claim[", index, "]") : cat("claim[", index, "] (", id_hint, ")"));
+  Claim c = read_claim_header(r);
   if (r.has("not_evaluated")) {
     c.not_evaluated = r.string("not_evaluated");
     if (c.not_evaluated.empty()) r.fail_here("not_evaluated", "must give the reason");
-    // The remaining keys may describe the claim for the reader, but are not needed.
-    for (const std::string k : {"budgets", "envs", "metric", "test", "better", "worse", "pairs", "order", "group",
-                                "values", "check", "direction", "require", "op", "bound", "value_label", "stable",
-                                "sensitive", "groups", "margin", "margin_rel", "margin_of", "margin_floor_sd", "at_least", "at_most", "tolerance",
-                                "tolerance_rel", "threshold", "window", "column", "final_k", "origin", "better_rule", "exclude", "versus_envs"})
-      if (r.has(k)) r.node(k);
+    accept_descriptive_keys(r);
     r.reject_unknown_keys();
     return c;
   }
-  if (c.kind != ClaimKind::analytic) {
+  if (c.kind != ClaimKind::analytic)
+    read_measurement(r, c);
+  else if (r.has("budgets"))
     c.budgets = r.strings("budgets");
-    c.envs = r.strings("envs");
-    if (c.envs.empty()) r.fail_here("envs", "must not be empty");
-    c.metric = r.string("metric");
-    if (!is_known_metric(c.metric))
-      r.fail_here("metric", cat("'", c.metric,
-                                "' is not one of final_return, auc, steps_to_threshold, steps_to_converge, "
-                                "window_return, max_return, mean_q, loss_variance, return_jitter, peak_rss_mib, diagnostic:<column>"));
-    if (r.has("final_k")) c.final_k = static_cast<int>(r.positive_integer("final_k"));
-    if (c.metric == "steps_to_threshold") {
-      if (!r.has("threshold")) r.fail_at(nullptr, "threshold", "missing (required by metric steps_to_threshold)");
-      c.threshold = r.number("threshold");
-    } else if (r.has("threshold")) {
-      r.fail_here("threshold", "only metric steps_to_threshold takes a threshold");
-    }
-    if (c.metric == "window_return") {
-      if (!r.has("window")) r.fail_at(nullptr, "window", "missing (required by metric window_return: [first step, last step])");
-      const auto w = r.integers("window");
-      if (w.size() != 2 || w[0] < 0 || w[1] < w[0]) r.fail_here("window", "must be [first step, last step] with 0 <= first <= last");
-      c.window = std::make_pair(w[0], w[1]);
-    } else if (r.has("window")) {
-      r.fail_here("window", "only metric window_return takes a window");
-    }
-    if (c.metric == "mean_q" || c.metric == "loss_variance") {
-      c.column = r.string_or("column", c.metric == "mean_q" ? "q_mean" : "critic_loss");
-    } else if (r.has("column")) {
-      r.fail_here("column", "only metrics mean_q and loss_variance take a column");
-    }
-    if (c.kind == ClaimKind::count && r.has("require"))
-      r.fail_here("require", "kind count decides by at_least / at_most, not by require");
-    c.require = r.string_or("require", "all");
-    if (c.require != "all" && c.require != "any") r.fail_here("require", "must be \"all\" or \"any\"");
-  } else {
-    if (r.has("budgets")) c.budgets = r.strings("budgets");
-  }
   const auto allowed = tests_for(c.kind);
   c.test = r.string_or("test", allowed.front());
   if (std::find(allowed.begin(), allowed.end(), c.test) == allowed.end())
     r.fail_here("test", cat("'", c.test, "' does not fit kind ", to_string(c.kind), "; use one of ", join(allowed)));
-
-  auto read_direction = [&] {
-    const bool lower_default = c.metric == "steps_to_threshold" || c.metric == "steps_to_converge" || c.metric == "loss_variance";
-    c.direction = r.string_or("direction", lower_default ? "lower" : "higher");
-    if (c.direction != "higher" && c.direction != "lower") r.fail_here("direction", "must be \"higher\" or \"lower\"");
-  };
-  auto read_pairs = [&] {
-    const toml::node* n = r.node("pairs");
-    const auto* arr = n->as_array();
-    if (!arr || arr->empty()) r.fail_at(n, "pairs", "must be a non-empty array of [first, second] pairs");
-    for (const auto& p : *arr) {
-      const auto names = p.is_array() ? r.strings_of(&p, "pairs") : std::vector<std::string>{};
-      if (names.size() != 2) r.fail_at(&p, "pairs", "each pair must be [first group, second group]");
-      c.pairs.emplace_back(names[0], names[1]);
-    }
-  };
   switch (c.kind) {
-    case ClaimKind::equivalence: {
-      if (r.has("pairs")) {
-        if (r.has("groups")) r.fail_here("pairs", "give either pairs or groups");
-        read_pairs();
-      } else {
-        const auto members = r.strings("groups");
-        if (members.size() < 2) r.fail_here("groups", "needs at least two groups (every pair is tested)");
-        for (size_t i = 0; i < members.size(); ++i)
-          for (size_t j = i + 1; j < members.size(); ++j) c.pairs.emplace_back(members[i], members[j]);
-      }
-      for (const auto& [a, b] : c.pairs)
-        if (a == b) r.fail_here(r.has("pairs") ? "pairs" : "groups", cat("compares group '", a, "' with itself"));
-      if (r.has("margin") && r.node("margin")->is_table()) {
-        for (const auto& [k, v] : r.table("margin")) {
-          if (!v.is_number() || !(*v.value<double>() > 0))
-            r.fail_at(&v, cat("margin.", k.str()), "must be a positive number");
-          const std::string env(k.str());
-          if (std::find(c.envs.begin(), c.envs.end(), env) == c.envs.end())
-            r.fail_at(&v, cat("margin.", env), "names an env that is not in `envs`");
-          c.margins[env] = *v.value<double>();
-        }
-        for (const auto& env : c.envs)
-          if (!c.margins.count(env)) r.fail_here("margin", cat("has no margin for env ", env, " of `envs`"));
-      } else {
-        c.margin = r.optional_number("margin");
-      }
-      c.margin_rel = r.optional_number("margin_rel");
-      const bool absolute = c.margin || !c.margins.empty();
-      if (absolute && c.margin_rel) r.fail_here("margin_rel", "give either margin or margin_rel");
-      if (!absolute && !c.margin_rel)
-        r.fail_at(nullptr, "margin", "missing (an equivalence claim needs margin or margin_rel)");
-      if ((c.margin && !(*c.margin > 0)) || (c.margin_rel && !(*c.margin_rel > 0)))
-        r.fail_here(c.margin ? "margin" : "margin_rel", "must be positive");
-      read_origin(r, c, c.margin_rel.has_value(), "margin_rel");
-      if (r.has("margin_of")) {
-        const std::string of = r.string("margin_of");
-        if (of != "pair" && of != "second") r.fail_here("margin_of", cat("'", of, "' is not pair or second"));
-        if (!c.margin_rel) r.fail_here("margin_of", "only a relative margin (margin_rel) is measured from a group");
-        c.margin_of_second = of == "second";
-      }
-      if (r.has("margin_floor_sd")) {
-        c.margin_floor_sd = r.number("margin_floor_sd");
-        if (!(c.margin_floor_sd >= 0) || !std::isfinite(c.margin_floor_sd)) r.fail_here("margin_floor_sd", "must be >= 0");
-        if (!c.margin_of_second) r.fail_here("margin_floor_sd", "needs margin_of = \"second\" (the group whose spread it is)");
-      }
-      read_direction();
-      break;
-    }
-    case ClaimKind::count: {
-      const std::vector<std::string> better = r.string_or_strings("better");
-      c.worse = r.string_or_strings("worse");
-      if (better.empty()) r.fail_here("better", "must name at least one group");
-      if (c.worse.empty()) r.fail_here("worse", "must name at least one group");
-      const std::string rule = r.string_or("better_rule", better.size() > 1 ? "" : "one");
-      if (better.size() > 1 && rule != "any")
-        r.fail_at(nullptr, "better_rule", "several `better` groups need better_rule = \"any\" (one of them beats every worse group)");
-      if (better.size() == 1 && rule != "one") r.fail_here("better_rule", "applies only to several `better` groups");
-      c.better = better.front();
-      if (better.size() > 1) c.better_set = better;
-      for (const auto& b : better)
-        for (const auto& w : c.worse) c.pairs.emplace_back(b, w);
-      if (r.has("at_least") == r.has("at_most"))
-        r.fail_at(r.has("at_least") ? r.node("at_least") : nullptr, "at_least",
-                  "give exactly one of at_least and at_most");
-      const int n = static_cast<int>(c.envs.size());
-      if (r.has("at_least")) {
-        const int64_t k = r.integer("at_least");
-        if (k < 1 || k > n) r.fail_here("at_least", cat("must lie in 1..", n, " (the number of envs), got ", k));
-        c.at_least = static_cast<int>(k);
-      } else {
-        const int64_t k = r.integer("at_most");
-        if (k < 0 || k >= n) r.fail_here("at_most", cat("must lie in 0..", n - 1, " (fewer than the envs), got ", k));
-        c.at_most = static_cast<int>(k);
-      }
-      read_direction();
-      break;
-    }
-    case ClaimKind::compare: {
-      if (r.has("pairs")) {
-        if (r.has("better") || r.has("worse")) r.fail_here("pairs", "give either pairs or better/worse");
-        const toml::node* n = r.node("pairs");
-        const auto* arr = n->as_array();
-        if (!arr || arr->empty()) r.fail_at(n, "pairs", "must be a non-empty array of [better, worse] pairs");
-        for (const auto& p : *arr) {
-          const auto names = p.is_array() ? r.strings_of(&p, "pairs") : std::vector<std::string>{};
-          if (names.size() != 2) r.fail_at(&p, "pairs", "each pair must be [better group, worse group]");
-          c.pairs.emplace_back(names[0], names[1]);
-        }
-      } else {
-        c.better = r.string("better");
-        c.worse = r.string_or_strings("worse");
-        if (c.worse.empty()) r.fail_here("worse", "must name at least one group");
-        for (const auto& w : c.worse) c.pairs.emplace_back(c.better, w);
-      }
-      const bool lower_default = c.metric == "steps_to_threshold" || c.metric == "steps_to_converge" || c.metric == "loss_variance";
-      c.direction = r.string_or("direction", lower_default ? "lower" : "higher");
-      if (c.direction != "higher" && c.direction != "lower") r.fail_here("direction", "must be \"higher\" or \"lower\"");
-      if (r.has("versus_envs")) {
-        c.versus_envs = r.strings("versus_envs");
-        if (c.versus_envs.empty()) r.fail_here("versus_envs", "must not be empty");
-        for (const auto& v : c.versus_envs)
-          if (std::find(c.envs.begin(), c.envs.end(), v) != c.envs.end())
-            r.fail_here("versus_envs", cat("names ", v, ", which is also in `envs`"));
-      }
-      break;
-    }
-    case ClaimKind::ranking: {
-      const toml::node* n = r.node("order");
-      if (!n) r.fail_at(nullptr, "order", "missing (required by kind ranking)");
-      const auto* arr = n->as_array();
-      if (!arr || arr->size() < 2) r.fail_at(n, "order", "must be an array of at least two tiers (groups or arrays of groups)");
-      for (const auto& tier : *arr) {
-        if (tier.is_string()) c.order.push_back({*tier.value<std::string>()});
-        else if (tier.is_array()) {
-          auto names = r.strings_of(&tier, "order");
-          if (names.empty()) r.fail_at(&tier, "order", "a tier must not be empty");
-          c.order.push_back(std::move(names));
-        } else {
-          r.fail_at(&tier, "order", "each tier must be a group name or an array of group names");
-        }
-      }
-      const bool lower_default = c.metric == "steps_to_threshold" || c.metric == "steps_to_converge" || c.metric == "loss_variance";
-      c.direction = r.string_or("direction", lower_default ? "lower" : "higher");
-      if (c.direction != "higher" && c.direction != "lower") r.fail_here("direction", "must be \"higher\" or \"lower\"");
-      break;
-    }
-    case ClaimKind::value: {
-      c.group = r.string("group");
-      for (const auto& [k, v] : r.table("values")) {
-        if (!v.is_number()) r.fail_at(&v, cat("values.", k.str()), "must be a number");
-        c.values[std::string(k.str())] = *v.value<double>();
-      }
-      for (const auto& env : c.envs)
-        if (!c.values.count(env)) r.fail_here("values", cat("has no value for env ", env, " of `envs`"));
-      for (const auto& [env, v] : c.values)
-        if (std::find(c.envs.begin(), c.envs.end(), env) == c.envs.end())
-          r.fail_here("values", cat("gives a value for ", env, ", which is not in `envs`"));
-      c.value_label = r.string_or("value_label", "the paper");
-      c.tolerance = r.optional_number("tolerance");
-      c.tolerance_rel = r.optional_number("tolerance_rel");
-      if (c.tolerance && c.tolerance_rel) r.fail_here("tolerance_rel", "give either tolerance or tolerance_rel");
-      if ((c.tolerance && *c.tolerance <= 0) || (c.tolerance_rel && *c.tolerance_rel <= 0))
-        r.fail_here(c.tolerance ? "tolerance" : "tolerance_rel", "must be positive");
-      if (c.test == "equivalence" && !c.tolerance && !c.tolerance_rel)
-        r.fail_at(nullptr, "tolerance", "missing (test equivalence needs tolerance or tolerance_rel)");
-      if (c.test == "ci_contains" && (c.tolerance || c.tolerance_rel)) c.test = "equivalence";
-      read_origin(r, c, c.tolerance_rel.has_value(), "tolerance_rel");
-      break;
-    }
-    case ClaimKind::threshold: {
-      c.group = r.string("group");
-      c.op = r.string("op");
-      if (c.op != ">" && c.op != "<") r.fail_here("op", "must be \">\" or \"<\"");
-      c.bound = r.number("bound");
-      break;
-    }
-    case ClaimKind::analytic:
-      c.check = r.string("check");
-      break;
-    case ClaimKind::sensitivity:
-      c.stable = r.strings("stable");
-      c.sensitive = r.strings("sensitive");
-      if (c.stable.size() < 2) r.fail_here("stable", "needs at least two groups (one per coefficient)");
-      if (c.sensitive.size() < 2) r.fail_here("sensitive", "needs at least two groups (one per coefficient)");
-      break;
+    case ClaimKind::equivalence: read_equivalence(r, c); break;
+    case ClaimKind::count: read_count(r, c); break;
+    case ClaimKind::compare: read_compare(r, c); break;
+    case ClaimKind::ranking: read_ranking(r, c); break;
+    case ClaimKind::value: read_value(r, c); break;
+    case ClaimKind::threshold: read_threshold(r, c); break;
+    case ClaimKind::analytic: c.check = r.string("check"); break;
+    case ClaimKind::sensitivity: read_sensitivity(r, c); break;
   }
   if (r.has("exclude")) read_exclusions(r, c);
   r.reject_unknown_keys();
@@ -774,6 +789,8 @@ void validate(const Reference& ref, const toml::table& root) {
 }  // namespace
 
 std::string to_string(ClaimKind kind) { return kKinds.at(static_cast<size_t>(kind)); }
+
+std::string to_string(Direction d) { return d == Direction::lower ? "lower" : "higher"; }
 
 bool is_known_metric(const std::string& metric) {
   static const std::set<std::string> known = {"final_return", "auc",           "steps_to_threshold", "steps_to_converge",

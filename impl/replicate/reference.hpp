@@ -89,6 +89,11 @@ struct Budget {
 enum class ClaimKind { compare, ranking, value, threshold, analytic, sensitivity, equivalence, count };
 std::string to_string(ClaimKind kind);
 
+// Which way is better on a claim's metric. Compare, count, ranking and equivalence claims have one
+// (the file's `direction`, or lower for step counts and loss variance); the other kinds have none.
+enum class Direction { higher, lower };
+std::string to_string(Direction d);
+
 // A row that a budget does not test, decided before its runs by a written rule (SCHEMA.md, "Which
 // rows a budget tests"): at `budget`, the rows on `envs` (all when empty) against the groups in
 // `worse` (all when empty) are computed and shown but left out of the Holm families.
@@ -116,7 +121,7 @@ struct Claim {
   std::string better;
   std::vector<std::string> worse;
   std::vector<std::pair<std::string, std::string>> pairs;
-  std::string direction;  // higher | lower (resolved default)
+  std::optional<Direction> direction;  // resolved default; none for value, threshold, sensitivity, analytic
   // compare across envs: the first group of each pair on each of `envs` against the second on each
   // of these (e.g. one algorithm on Swimmer against itself on the previous tasks)
   std::vector<std::string> versus_envs;

@@ -173,7 +173,7 @@ TEST(Reference, ValidFileParsesEveryField) {
   EXPECT_EQ(r.budget("short").overrides[0].settings[0].source, "short only");
   ASSERT_EQ(r.claims.size(), 4u);
   EXPECT_EQ(r.claims[0].test, "welch_one_sided");
-  EXPECT_EQ(r.claims[0].direction, "higher");
+  EXPECT_EQ(r.claims[0].direction, rp::Direction::higher);
   EXPECT_EQ(r.claims[0].pairs.size(), 1u);
   EXPECT_EQ(r.claims[1].not_evaluated, "no simulator");
   EXPECT_EQ(r.claims[2].check, "sparse-operator");
