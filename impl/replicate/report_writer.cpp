@@ -249,6 +249,7 @@ std::string runs_made_by(const json& claims) {
   return cat(p.value("single_clean_commit", false) ? "" : "**mixed or dirty:** ", join(builds, ", "));
 }
 
+
 }  // namespace
 
 std::string format_measurement(const json& s) {
@@ -271,7 +272,10 @@ std::string format_measurement(const json& s) {
   return out;
 }
 
-std::string render_report(const Reference& ref, const ReportInputs& in) {
+namespace {
+
+// The title, the budget and where the report comes from.
+std::string header_section(const Reference& ref, const ReportInputs& in) {
   const json& c = in.claims;
   const std::string budget = c.value("budget", "");
   std::ostringstream md;
@@ -285,10 +289,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
      << (ref.seed_file.empty() ? std::string(" this target has no paper: its claims hold our runs against the published curves of the groups below.")
                                : " the paper's text is `" + ref.seed_file + "`.")
      << "\n\n";
+  return md.str();
+}
 
-  md << provenance_section(c, in);
-
-  // Verdicts: empirical claims (decided from runs) first, the paper's implementation checks apart.
+// Verdict counts and one line per claim: empirical claims (decided from runs) first, the implementation
+// checks apart.
+std::string verdicts_section(const ReportInputs& in) {
+  const json& c = in.claims;
+  std::ostringstream md;
   const std::vector<Verdict> empirical_order = {Verdict::reproduced,   Verdict::not_reproduced, Verdict::leans_against,
                                                 Verdict::inconclusive, Verdict::not_at_budget,  Verdict::not_evaluated};
   std::map<std::string, int> emp_counts, check_counts;
@@ -328,10 +336,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
         md << "| " << cl.value("id", "") << " | " << cell(cl.value("where", "")) << " | "
            << verdict_cell(cl.value("verdict", "")) << " | " << cell(cl.value("reason", "")) << " |\n";
   }
+  return md.str();
+}
 
-  if (c.contains("sequential")) md << sequential_section(c);
-
-  // Claim table.
+// Every row of every claim with the test that decided it, what it would take to decide the open rows,
+// and how each claim was read.
+std::string claims_section(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  std::ostringstream md;
   md << "\n## Claims against measurements\n\n";
   md << "| claim | the paper says | we measured (mean ± 95% CI, n seeds) | test and p-values | verdict | why |\n"
         "|---|---|---|---|---|---|\n";
@@ -392,13 +404,22 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
       any_reading = true;
       md << "- " << cl.value("id", "") << ": " << cl.value("note", "") << "\n";
     }
+  return md.str();
+}
 
-  // Figures.
+// The figure files with their captions, or why there are none.
+std::string figures_section(const ReportInputs& in) {
+  std::ostringstream md;
   md << "\n## Figures\n\n";
   if (in.figures.empty()) md << (in.figures_note.empty() ? "No figures." : in.figures_note) << "\n";
   for (const auto& f : in.figures) md << "![" << f.caption << "](" << f.path << ")\n\n*" << f.caption << "*\n\n";
+  return md.str();
+}
 
-  // Analytic checks.
+// Each analytic check part beside its closed-form or brute-force answer.
+std::string checks_section(const ReportInputs& in) {
+  const json& c = in.claims;
+  std::ostringstream md;
   bool any_check = false;
   for (const auto& cl : c["claims"]) any_check |= cl.contains("check_result");
   if (any_check) {
@@ -413,11 +434,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
            << cell(p.value("tolerance", json()).dump()) << " | " << (p.value("pass", false) ? "yes" : "**no**") << " |\n";
     }
   }
+  return md.str();
+}
 
-  md << aggregate_section(c);
-  md << fidelity_section(ref, in.fidelity, in.fidelity_source);
-
-  // Runs and runtime.
+// How many runs, their compute time, the last replicate, and what did not complete.
+std::string runs_section(const ReportInputs& in) {
+  const json& c = in.claims;
+  const std::string budget = c.value("budget", "");
+  std::ostringstream md;
   md << "\n## Runs\n\n";
   std::map<std::string, int> status;
   double wall = 0;
@@ -467,8 +491,15 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
     md << "\nRuns that did not complete (left out of the samples):\n\n";
     for (const auto& f : failures) md << "- " << cell(f) << "\n";
   }
+  return md.str();
+}
 
-  // Settings.
+// Each group's settings with their sources, the budget's overrides, and its grid.
+std::string settings_section(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  const std::string budget = c.value("budget", "");
+  const Budget* b = ref.has_budget(budget) ? &ref.budget(budget) : nullptr;
+  std::ostringstream md;
   md << "\n## Algorithm settings\n\n| group | algorithm | setting | source |\n|---|---|---|---|\n";
   for (const auto& g : ref.groups) {
     if (g.settings.empty()) md << "| " << g.name << " | " << g.algo << " | (registry defaults) | |\n";
@@ -487,13 +518,21 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
       md << "| " << join(blk.groups) << " | " << join(blk.envs) << " | " << blk.seeds.size() << " | " << blk.steps
          << " | " << blk.eval_every << " | " << blk.eval_episodes << " |\n";
   }
+  return md.str();
+}
 
-  // Deviations.
+// Where this replication departs from the paper, as the reference file records it.
+std::string deviations_section(const Reference& ref) {
+  std::ostringstream md;
   md << "\n## Deviations from the paper\n\n";
   if (ref.deviations.empty()) md << "None recorded.\n";
   for (const auto& d : ref.deviations) md << "- " << d << "\n";
+  return md.str();
+}
 
-  // The paper's own numbers.
+// The numbers the paper itself reports.
+std::string paper_numbers_section(const Reference& ref) {
+  std::ostringstream md;
   if (!ref.paper_numbers.empty()) {
     md << "\n## The paper's own numbers\n\n| where | what | algo | env | value |\n|---|---|---|---|---|\n";
     for (const auto& p : ref.paper_numbers) {
@@ -503,8 +542,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
       md << " |\n";
     }
   }
+  return md.str();
+}
 
-  // Context from the field, beside our final returns of the matching group.
+// Published numbers of the field beside our final returns of the matching group.
+std::string context_section(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  const std::string budget = c.value("budget", "");
+  std::ostringstream md;
   if (!ref.context.empty()) {
     md << "\n## Context: published numbers of the field\n\n"
           "Protocols differ (steps, env versions, training vs evaluation return); ours is the final return "
@@ -523,8 +568,14 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
          << num(x.value) << (x.std ? " ± " + num(*x.std) : "") << " | " << cell(ours) << " |\n";
     }
   }
+  return md.str();
+}
 
-  // Reproduce.
+// The commands that remake every budget, with their costs.
+std::string reproduce_section(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  const std::string budget = c.value("budget", "");
+    std::ostringstream md;
   md << "\n## Reproduce\n\n```sh\n";
   for (const auto& bud : ref.budgets) md << "make replicate PAPER=" << ref.id << " BUDGET=" << bud.name << "\n";
   md << "```\n\n";
@@ -533,6 +584,29 @@ std::string render_report(const Reference& ref, const ReportInputs& in) {
      << " --budget <b> --dry-run` prints the grid and its cost before anything runs; finished runs are reused "
         "(`runs/"
      << ref.id << "/<hash>/final.json`).\n";
+  return md.str();
+}
+
+}  // namespace
+
+std::string render_report(const Reference& ref, const ReportInputs& in) {
+  const json& c = in.claims;
+  std::ostringstream md;
+  md << header_section(ref, in);
+  md << provenance_section(c, in);
+  md << verdicts_section(in);
+  if (c.contains("sequential")) md << sequential_section(c);
+  md << claims_section(ref, in);
+  md << figures_section(in);
+  md << checks_section(in);
+  md << aggregate_section(c);
+  md << fidelity_section(ref, in.fidelity, in.fidelity_source);
+  md << runs_section(in);
+  md << settings_section(ref, in);
+  md << deviations_section(ref);
+  md << paper_numbers_section(ref);
+  md << context_section(ref, in);
+  md << reproduce_section(ref, in);
   return md.str();
 }
 
