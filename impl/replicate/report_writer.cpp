@@ -203,7 +203,8 @@ std::string provenance_section(const json& claims, const ReportInputs& in) {
   std::set<std::string> run_commits;
   if (p.is_object()) {
     for (const auto& b : p.value("run_builds", json::array())) {
-      md << "| runs | " << build_text(b["commit"], b.value("dirty", false)) << " | " << b.value("runs", 0) << " |\n";
+      // The runs the verdicts drew samples from; a group run only for the figures is counted in Runs below.
+      md << "| runs read by the verdicts | " << build_text(b["commit"], b.value("dirty", false)) << " | " << b.value("runs", 0) << " |\n";
       if (b["commit"].is_string()) run_commits.insert(b["commit"].get<std::string>());
     }
     // Published curves read into run folders (groups with `imported` files): no build of ours made them.

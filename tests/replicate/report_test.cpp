@@ -175,7 +175,7 @@ TEST(ReportWriter, ProvenanceTableWithoutWarningForOneCleanCommit) {
   in.report_dirty = false;
   const std::string md = rp::render_report(ref, in);
   EXPECT_NE(md.find("## Provenance"), std::string::npos) << md;
-  EXPECT_NE(md.find("| runs | `abc123` | 5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| runs read by the verdicts | `abc123` | 5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| this report (`rlrepro report`) | `abc123` | |"), std::string::npos) << md;
   EXPECT_EQ(md.find("Warning"), std::string::npos) << md;
 }
@@ -191,7 +191,7 @@ TEST(ReportWriter, WarnsWhenRunsComeFromSeveralCommitsOrADirtyTree) {
                                                     {{"commit", "old999"}, {"dirty", true}, {"runs", 2}}}));
   in.claims["provenance"]["warnings"] = {"the runs were made by 2 different commits"};
   std::string md = rp::render_report(ref, in);
-  EXPECT_NE(md.find("| runs | `old999` (dirty: uncommitted changes) | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| runs read by the verdicts | `old999` (dirty: uncommitted changes) | 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("> **Warning — mixed or uncommitted code.** the runs were made by 2 different commits"),
             std::string::npos)
       << md;
