@@ -12,6 +12,7 @@
 #include "core/stop_signal.hpp"
 #include "replicate/engine.hpp"
 #include "execute/local_executor.hpp"
+#include "replicate/reanalysis.hpp"
 #include "replicate/run_archive.hpp"
 #include "replicate/run_grid.hpp"
 #include "replicate/run_listing.hpp"
@@ -231,6 +232,33 @@ rlrepro::cli::CommandRegistrar reg_archive("", 43, [](CLI::App& app) {
     std::cout << "\nre-analyse with: rlrepro analyze --paper " << ref.id << " --budget " << a->budget << " --runs-dir "
               << out.string() << " && rlrepro report --paper " << ref.id << " --budget " << a->budget
               << " --runs-dir " << out.string() << "\n";
+  });
+});
+
+rlrepro::cli::CommandRegistrar reg_reanalyze("", 44, [](CLI::App& app) {
+  struct Args {
+    std::string archive, budget;
+    PathArgs paths;
+    bool no_figures = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "reanalyze", "Rebuild every checked-in report and the index from the committed run archives "
+                   "(reports/runs/<budget>/<paper>/): analyze, then report, no training");
+  cmd->add_option("--archive", a->archive, "Run archive (default: <source>/reports/runs)");
+  cmd->add_option("--budget", a->budget, "Only this budget's folder of the archive (default: every budget)");
+  cmd->add_flag("--no-figures", a->no_figures, "Do not run the plotting script");
+  cmd->add_option("--results-dir", a->paths.results, "Results folder (default: <source>/results)");
+  cmd->add_option("--reports-dir", a->paths.reports, "Reports folder (default: <source>/reports)");
+  cmd->callback([a] {
+    const rp::EnginePaths paths = a->paths.resolve();
+    rp::ReanalysisOptions o;
+    o.archive = a->archive.empty() ? paths.source / "reports" / "runs" : fs::absolute(a->archive);
+    if (!a->budget.empty()) o.budget = a->budget;
+    o.figures = !a->no_figures;
+    const auto done = rp::reanalyze_archives(paths, o, check_runner(), std::cout);
+    std::cout << "[reanalyze] " << done.size() << (done.size() == 1 ? " report" : " reports") << " rebuilt from "
+              << o.archive.string() << "\n";
   });
 });
 

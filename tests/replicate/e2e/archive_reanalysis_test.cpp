@@ -1,6 +1,7 @@
 // The checked-in smoke report is rebuilt from its committed run archive (reports/runs/smoke/spac/:
 // config.json, curve.csv, final.json, timing.csv of every run, and the replicate's execution.json)
-// by `rlrepro analyze` and `rlrepro report` alone, with no training, and the page is the same byte
+// by `rlrepro analyze` and `rlrepro report` alone (and by `rlrepro reanalyze`, which runs both for
+// every archived report of a budget), with no training, and the page is the same byte
 // for byte except the lines that name the analysing and reporting build (which are the build that
 // runs this test): the "analysed at commit" phrase, the analysis and report rows of the provenance
 // table, and the sentence or warning under it.
@@ -40,11 +41,19 @@ TEST(RunArchive, TheSmokeReportIsRebuiltFromItsArchiveWithoutTraining) {
   ASSERT_TRUE(fs::exists(archive / "spac")) << "no archive at " << archive;
   const fs::path tmp = fs::temp_directory_path() / ("rlrepro_archive_" + std::to_string(::getpid()));
   fs::remove_all(tmp);
-  const std::string dirs = " --paper spac --budget smoke --runs-dir " + archive.string() + " --results-dir " +
-                           (tmp / "results").string() + " --reports-dir " + (tmp / "reports").string();
+  const std::string dirs = " --results-dir " + (tmp / "results").string() + " --reports-dir " + (tmp / "reports").string();
   std::string out;
-  ASSERT_EQ(rlrepro::testing::run_bounded(std::string(bin) + " analyze" + dirs, out, 120), 0) << out;
-  ASSERT_EQ(rlrepro::testing::run_bounded(std::string(bin) + " report" + dirs, out, 300), 0) << out;
+  // The two commands a reader types for one paper...
+  ASSERT_EQ(rlrepro::testing::run_bounded(std::string(bin) + " analyze --paper spac --budget smoke --runs-dir " +
+                                              archive.string() + dirs, out, 120), 0) << out;
+  ASSERT_EQ(rlrepro::testing::run_bounded(std::string(bin) + " report --paper spac --budget smoke --runs-dir " +
+                                              archive.string() + dirs, out, 300), 0) << out;
+  const std::string two_commands = rlrepro::read_file(tmp / "reports" / "smoke" / "spac.md");
+  // ...and the one command that rebuilds every archived report of a budget give the same page.
+  fs::remove_all(tmp);
+  ASSERT_EQ(rlrepro::testing::run_bounded(std::string(bin) + " reanalyze --budget smoke --archive " +
+                                              (source / "reports" / "runs").string() + dirs, out, 300), 0) << out;
+  EXPECT_NE(out.find("[reanalyze] 1 report rebuilt"), std::string::npos) << out;
   // Nothing was trained: the archive holds no checkpoint and gained no file.
   for (const auto& e : fs::recursive_directory_iterator(archive)) {
     const std::string name = e.path().filename().string();
@@ -53,6 +62,7 @@ TEST(RunArchive, TheSmokeReportIsRebuiltFromItsArchiveWithoutTraining) {
         << e.path();
   }
   const std::string rebuilt = rlrepro::read_file(tmp / "reports" / "smoke" / "spac.md");
+  EXPECT_EQ(rebuilt, two_commands);
   const std::string committed = rlrepro::read_file(source / "reports" / "smoke" / "spac.md");
   EXPECT_EQ(without_build_lines(rebuilt), without_build_lines(committed));
   // The figures' list is the same too (the PNG bytes depend on the matplotlib build).
