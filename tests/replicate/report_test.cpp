@@ -154,6 +154,9 @@ TEST(ReportWriter, IndexListsEveryPaperAndBudget) {
   EXPECT_NE(md.find("| demo | short | 1 | 0 | 0 | 0 | 1 | 1 of 1 | 1 | 0 | `abc123` | unknown | [demo.md](demo.md) |"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find("rebuilt from its run archive (`runs/<budget>/<paper>/`), without training, by `rlrepro reanalyze`"),
+            std::string::npos)
+      << md;
   e.claims["provenance"] = {{"run_builds", {{{"commit", "abc123"}, {"dirty", false}, {"runs", 4}},
                                             {{"commit", "def456"}, {"dirty", true}, {"runs", 1}}}},
                             {"single_clean_commit", false}};
