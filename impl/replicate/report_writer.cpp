@@ -440,8 +440,6 @@ std::string checks_section(const ReportInputs& in) {
 
 // How many runs, their compute time, the last replicate, and what did not complete.
 std::string runs_section(const ReportInputs& in) {
-  const json& c = in.claims;
-  const std::string budget = c.value("budget", "");
   std::ostringstream md;
   md << "\n## Runs\n\n";
   std::map<std::string, int> status;
@@ -574,9 +572,7 @@ std::string context_section(const Reference& ref, const ReportInputs& in) {
 
 // The commands that remake every budget, with their costs.
 std::string reproduce_section(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
-  const std::string budget = c.value("budget", "");
-    std::ostringstream md;
+  std::ostringstream md;
   md << "\n## Reproduce\n\n```sh\n";
   for (const auto& bud : ref.budgets) md << "make replicate PAPER=" << ref.id << " BUDGET=" << bud.name << "\n";
   md << "```\n\n";
