@@ -243,22 +243,36 @@ rlrepro::cli::CommandRegistrar reg_reanalyze("", 44, [](CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "reanalyze", "Rebuild every checked-in report and the index from the committed run archives "
-                   "(reports/runs/<budget>/<paper>/): analyze, then report, no training");
+      "reanalyze", "Rebuild every archived report (reports/runs/<budget>/<paper>/) and the index from the run "
+                   "archives alone: analyze, then report, no training");
   cmd->add_option("--archive", a->archive, "Run archive (default: <source>/reports/runs)");
   cmd->add_option("--budget", a->budget, "Only this budget's folder of the archive (default: every budget)");
   cmd->add_flag("--no-figures", a->no_figures, "Do not run the plotting script");
-  cmd->add_option("--results-dir", a->paths.results, "Results folder (default: <source>/results)");
+  cmd->add_option("--results-dir", a->paths.results,
+                  "An empty folder for the analyses (default: a fresh temporary folder, removed afterwards)");
   cmd->add_option("--reports-dir", a->paths.reports, "Reports folder (default: <source>/reports)");
   cmd->callback([a] {
+    const bool scratch = a->paths.results.empty();
+    if (scratch)
+      a->paths.results = (fs::temp_directory_path() / ("rlrepro_reanalyze_" + std::to_string(::getpid()))).string();
     const rp::EnginePaths paths = a->paths.resolve();
+    if (scratch) fs::remove_all(paths.results);
     rp::ReanalysisOptions o;
     o.archive = a->archive.empty() ? paths.source / "reports" / "runs" : fs::absolute(a->archive);
     if (!a->budget.empty()) o.budget = a->budget;
     o.figures = !a->no_figures;
-    const auto done = rp::reanalyze_archives(paths, o, check_runner(), std::cout);
+    std::vector<std::pair<std::string, std::string>> done;
+    try {
+      done = rp::reanalyze_archives(paths, o, check_runner(), std::cout);
+    } catch (...) {
+      if (scratch) fs::remove_all(paths.results);
+      throw;
+    }
+    if (scratch) fs::remove_all(paths.results);
     std::cout << "[reanalyze] " << done.size() << (done.size() == 1 ? " report" : " reports") << " rebuilt from "
               << o.archive.string() << "\n";
+    for (const auto& md : rp::reports_without_archive(paths, done))
+      std::cout << "[reanalyze] not rebuilt, and not in the index: " << md << " (no run archive)\n";
   });
 });
 

@@ -533,11 +533,15 @@ fs::path report(const EnginePaths& paths, const Reference& ref, const std::strin
   // Re-analysed from a run archive (run_archive.hpp): the replicate's record travels with the runs.
   if (in.execution.is_null()) in.execution = read_json_or_null(paths.runs / paper / "execution.json");
   // The baselines target's verdicts at this budget (else at short, its decisive budget), for the
-  // report's "Baseline fidelity" section.
+  // report's "Baseline fidelity" section. A smoke report reads smoke only: it decides nothing, and its
+  // page says every number on it was measured at smoke.
   if (paper != "baselines") {
-    in.fidelity_source = cat("no results of the baselines target at budget ", budget, budget == "short" ? "" : " or short",
+    const bool fall_back = budget != "short" && budget != "smoke";
+    in.fidelity_source = cat("no results of the baselines target at budget ", budget, fall_back ? " or short" : "",
                              " (results/baselines/<budget>/claims.json)");
-    for (const std::string& b : {budget, std::string("short")}) {
+    std::vector<std::string> budgets = {budget};
+    if (fall_back) budgets.push_back("short");
+    for (const std::string& b : budgets) {
       const fs::path f = results_dir(paths, "baselines", b) / "claims.json";
       if (fs::exists(f)) {
         in.fidelity = json::parse(read_file(f));

@@ -1,13 +1,19 @@
 #pragma once
-// Every checked-in report from the committed run archives alone, in one call: for each budget folder
+// Every archived report from the committed run archives alone, in one call: for each budget folder
 // of the archive (reports/runs/<budget>/) and each paper in it, `analyze` from those run records,
 // then `report`, then the index. No run is trained. The analyses all come first, because a paper's
 // report reads another's results (the "Baseline fidelity" section reads baselines' claims.json) and
 // the index lists every results file.
+//
+// The analyses go into an empty results folder, so that nothing from earlier local runs (another
+// execution record, a stale baselines result, an index row) enters the pages: what is written
+// depends on the archive and the reference files only.
 #include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "replicate/engine.hpp"
 
@@ -19,10 +25,16 @@ struct ReanalysisOptions {
   bool figures = true;
 };
 
-// Returns the (paper, budget) pairs rebuilt, in the order reported. An archive folder whose name is
-// not a paper of reference/ is an error that lists the papers; an empty archive is an error too.
+// Returns the (paper, budget) pairs rebuilt, in the order reported. Everything is checked before the
+// first analysis: paths.results must be empty or absent; every archive folder must name a paper of
+// reference/, a budget of that paper, and hold at least one run; the archive must not be empty.
 std::vector<std::pair<std::string, std::string>> reanalyze_archives(const EnginePaths& paths,
                                                                     const ReanalysisOptions& options,
                                                                     const CheckRunner& checks, std::ostream& out);
+
+// Reports of `papers` at their budgets that exist under paths.reports but have no archive folder
+// among `rebuilt` (so a reanalysis leaves them as they are), as paths relative to paths.reports.
+std::vector<std::string> reports_without_archive(const EnginePaths& paths,
+                                                 const std::vector<std::pair<std::string, std::string>>& rebuilt);
 
 }  // namespace rlrepro::replicate

@@ -250,7 +250,6 @@ std::string runs_made_by(const json& claims) {
   return cat(p.value("single_clean_commit", false) ? "" : "**mixed or dirty:** ", join(builds, ", "));
 }
 
-
 }  // namespace
 
 std::string format_measurement(const json& s) {

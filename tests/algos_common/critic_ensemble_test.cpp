@@ -61,8 +61,14 @@ TEST(CriticEnsemble, MinIsTheSmallestCriticAndArgminNamesIt) {
   // Targets start as copies; their min and per-critic values come from the target networks.
   Eigen::RowVectorXd mt = Eigen::RowVectorXd::Zero(kB);
   critics.min_target_q(t.next_obs, t.action, mt);
-  EXPECT_EQ(critics.target_values(0).head(kB), q_of(critics.target(0).net(), t.next_obs, t.action));
-  EXPECT_EQ(critics.target_values(1).head(kB), q_of(critics.target(1).net(), t.next_obs, t.action));
+  const Eigen::RowVectorXd t0 = q_of(critics.target(0).net(), t.next_obs, t.action);
+  const Eigen::RowVectorXd t1 = q_of(critics.target(1).net(), t.next_obs, t.action);
+  EXPECT_EQ(critics.target_values(0).head(kB), t0);
+  EXPECT_EQ(critics.target_values(1).head(kB), t1);
+  for (int b = 0; b < kB; ++b) EXPECT_EQ(mt(b), std::min(t0(b), t1(b)));
+  // The passes no longer hold the minimum of the online critics: their action gradient is refused.
+  Eigen::MatrixXd da(kAct, kB);
+  EXPECT_THROW(critics.min_action_gradient(-1.0, da), Error);
 }
 
 // d/da of scale * sum_b min_l Q_l(s_b, a_b): each column's gradient comes from its minimum critic.
@@ -135,10 +141,19 @@ TEST(CriticEnsemble, TargetsFollowByPolyakAndParametersRoundTripUnderTheirKeys) 
   ArchiveWriter w;
   critics.save(w, "agent.x.");
   const auto r = ArchiveReader::from_bytes(w.serialize(), "test");
-  for (const char* key : {"agent.x.q0.", "agent.x.q1.", "agent.x.q0_opt", "agent.x.q1_target."}) {
+  // Exactly the keys SAC and EAC always wrote (impl/algos/sac/sac_core.cpp before the ensemble):
+  // per critic its network, its optimiser and its target, and nothing else.
+  const std::vector<std::string> stems = {"agent.x.q0.", "agent.x.q0_opt", "agent.x.q0_target.",
+                                          "agent.x.q1.", "agent.x.q1_opt", "agent.x.q1_target."};
+  for (const auto& stem : stems) {
     bool found = false;
-    for (const auto& k : r.keys()) found = found || k.rfind(key, 0) == 0;
-    EXPECT_TRUE(found) << key;
+    for (const auto& k : r.keys()) found = found || k.rfind(stem, 0) == 0;
+    EXPECT_TRUE(found) << stem;
+  }
+  for (const auto& k : r.keys()) {
+    bool known = false;
+    for (const auto& stem : stems) known = known || k.rfind(stem, 0) == 0;
+    EXPECT_TRUE(known) << "unexpected key " << k;
   }
   auto loaded = make(2, true, CriticKeys::Indexed, 77);  // other initial weights, overwritten by load
   loaded.load(r, "agent.x.");

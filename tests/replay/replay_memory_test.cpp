@@ -34,12 +34,16 @@ TEST(ReplayMemory, UniformSamplesAsItsBufferAndIgnoresTdErrors) {
   EXPECT_EQ(a.reward, b.reward);
   EXPECT_EQ(a.terminated, b.terminated);
   EXPECT_EQ(a.weight, FloatRow::Ones(6));
-  // No TD errors (a core that computes none) and any TD errors are both accepted and change nothing.
+  // No TD errors (a core that computes none) and TD errors of any size are both accepted, and the
+  // draws stay uniform: the same stream gives the same batch after them.
   m->update_priorities(std::span<const size_t>(a.indices.data(), 6), {});
+  const std::vector<double> td = {100.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  m->update_priorities(std::span<const size_t>(a.indices.data(), 6), td);
   Rng rc(7);
   ReplayBatch c(1, 1, 6);
   m->sample(6, 0, rc, c);
   EXPECT_EQ(c.obs, b.obs);
+  EXPECT_EQ(c.weight, FloatRow::Ones(6));
 }
 
 TEST(ReplayMemory, PrioritizedSamplesAsItsBufferAndNeedsOneTdErrorPerSlot) {

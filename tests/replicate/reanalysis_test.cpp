@@ -1,6 +1,6 @@
 // The archive walk of `rlrepro reanalyze` refuses what it cannot rebuild, before analysing anything:
-// an archive folder that names no paper (with the papers listed) and an archive with nothing in it
-// (for the budget asked). The rebuild itself is tested end to end on the smoke archive
+// an archive folder that names no paper (with the papers listed), no budget of its paper, or holds no
+// run; an archive with nothing in it (for the budget asked); a results folder with earlier results. The rebuild itself is tested end to end on the smoke archive
 // (e2e/archive_reanalysis_test.cpp).
 #include "replicate/reanalysis.hpp"
 
@@ -26,7 +26,7 @@ std::string error_of(const rp::EnginePaths& paths, const rp::ReanalysisOptions& 
   return "";
 }
 
-TEST(Reanalysis, AFolderThatNamesNoPaperOrAnEmptyArchiveIsRefused) {
+TEST(Reanalysis, WhatCannotBeRebuiltIsRefusedBeforeAnythingIsAnalysed) {
   const fs::path tmp = rlrepro::testing::fresh_temp_dir("rlrepro_reanalysis");
   rp::EnginePaths paths = rp::default_paths(rp::locate_source_dir());
   paths.results = tmp / "results";
@@ -36,14 +36,27 @@ TEST(Reanalysis, AFolderThatNamesNoPaperOrAnEmptyArchiveIsRefused) {
   EXPECT_NE(error_of(paths, o).find("no run archive at"), std::string::npos);
   fs::create_directories(o.archive / "short");
   EXPECT_NE(error_of(paths, o).find("nothing archived under"), std::string::npos);
+  // An archive folder must name a paper, a budget of that paper, and hold a run.
   fs::create_directories(o.archive / "short" / "no-such-paper" / "0123456789abcdef");
-  const std::string e = error_of(paths, o);
+  std::string e = error_of(paths, o);
   EXPECT_NE(e.find("no-such-paper names no paper; papers: "), std::string::npos) << e;
   EXPECT_NE(e.find("spac"), std::string::npos) << e;
-  o.budget = "smoke";  // the bad folder is under short: nothing is archived for smoke
-  EXPECT_NE(error_of(paths, o).find("nothing archived under " + o.archive.string() + " for budget smoke"),
+  fs::remove_all(o.archive / "short");
+  fs::create_directories(o.archive / "no-such-budget" / "spac" / "0123456789abcdef");
+  e = error_of(paths, o);
+  EXPECT_NE(e.find("no-such-budget/spac names no budget of spac"), std::string::npos) << e;
+  fs::remove_all(o.archive / "no-such-budget");
+  fs::create_directories(o.archive / "smoke" / "spac");
+  e = error_of(paths, o);
+  EXPECT_NE(e.find("smoke/spac holds no run"), std::string::npos) << e;
+  o.budget = "short";  // only smoke is archived
+  EXPECT_NE(error_of(paths, o).find("nothing archived under " + o.archive.string() + " for budget short"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(paths.results));  // refused before anything was analysed
+  // Earlier results would enter the pages (an execution record, a baselines result, index rows).
+  fs::create_directories(paths.results / "eac" / "short");
+  e = error_of(paths, o);
+  EXPECT_NE(e.find("is not empty; give an empty one"), std::string::npos) << e;
   fs::remove_all(tmp);
 }
 

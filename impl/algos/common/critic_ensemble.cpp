@@ -53,6 +53,7 @@ void CriticEnsemble<T>::min_target_q(const nn::ConstMatRef<T>& obs, const nn::Co
                                      nn::RowVec<T>& min_q) {
   if (!c_.targets) fail("critic ensemble: min_target_q without target critics");
   const Eigen::Index B = obs.cols();
+  min_batch_ = 0;  // argmin_ now describes the targets: no action gradient until the next min_q
   for (size_t l = 0; l < q_target_.size(); ++l) {
     const auto q = q_target_[l].forward(obs, action, target_pass_[l]);
     target_values_[l].head(B) = q;
@@ -68,7 +69,9 @@ void CriticEnsemble<T>::min_target_q(const nn::ConstMatRef<T>& obs, const nn::Co
 template <typename T>
 void CriticEnsemble<T>::min_action_gradient(T scale, nn::MatRef<T> da) {
   const Eigen::Index B = da.cols();
-  if (B != min_batch_) fail("critic ensemble: min_action_gradient on ", B, " columns after min_q on ", min_batch_);
+  if (B != min_batch_)
+    fail("critic ensemble: min_action_gradient on ", B, " columns, but the last min_q (since overwritten by a TD loss "
+         "or a target minimum, if 0) was on ", min_batch_);
   if (q_.size() == 1) {
     dq_.head(B).setConstant(scale);
     q_[0].action_gradient(pass_[0], dq_.head(B), da);
@@ -94,6 +97,7 @@ template <bool Weighted>
 T CriticEnsemble<T>::td_loss(const nn::ConstMatRef<T>& obs, const nn::ConstMatRef<T>& action, const nn::RowVec<T>& y,
                              const nn::ConstWeightsRef<T>* weight) {
   const Eigen::Index B = obs.cols();
+  min_batch_ = 0;  // the passes now hold (s, a) from replay: no action gradient until the next min_q
   T total = T(0);
   for (size_t l = 0; l < q_.size(); ++l) {
     q_[l].net().zero_grad();

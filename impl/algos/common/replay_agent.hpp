@@ -82,7 +82,9 @@ class ReplayAgent final : public Agent, public HasUpdateCost {
       replay_->sample(B, env_step, streams_.replay, batch_);
       core_.update(Traits::batch_view(batch_, B), streams_.noise, stats_);
       // A core without TD errors gives none: uniform replay ignores that, prioritized replay refuses it.
-      replay_->update_priorities(std::span<const size_t>(batch_.indices.data(), size_t(B)), Traits::priorities(core_));
+      std::span<const double> td = Traits::priorities(core_);
+      if (td.size() > size_t(B)) td = td.first(size_t(B));
+      replay_->update_priorities(std::span<const size_t>(batch_.indices.data(), size_t(B)), td);
       ++streams_.updates;
       Traits::add_diagnostics(s_, stats_, env_step, diag);
     }

@@ -6,9 +6,6 @@
 
 namespace rlrepro::algos {
 
-namespace {
-}  // namespace
-
 DeterministicAgent::DeterministicAgent(const std::string& name, const DeterministicSettings& s,
                                        const Space& obs_space, const Space& act_space, uint64_t seed)
     : name_(name), s_(s), scaling_(act_space), obs_dim_(obs_space.flat_dim()), act_dim_(scaling_.dim()),
