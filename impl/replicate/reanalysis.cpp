@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "core/error.hpp"
 
@@ -68,16 +69,16 @@ std::vector<std::pair<std::string, std::string>> reanalyze_archives(const Engine
 
 std::vector<std::string> reports_without_archive(const EnginePaths& paths,
                                                  const std::vector<std::pair<std::string, std::string>>& rebuilt) {
-  std::vector<std::string> left;
-  for (const std::string& paper : list_papers(paths.source)) {
-    const Reference ref = load_paper(paths, paper);
-    for (const auto& b : ref.budgets) {
-      if (std::find(rebuilt.begin(), rebuilt.end(), std::make_pair(paper, b.name)) != rebuilt.end()) continue;
+  // Budgets can share a page (short and full both write reports/<paper>.md): compare pages, not budgets.
+  std::set<fs::path> written;
+  for (const auto& [paper, budget] : rebuilt) written.insert(report_file(paths, paper, budget));
+  std::set<std::string> left;
+  for (const std::string& paper : list_papers(paths.source))
+    for (const auto& b : load_paper(paths, paper).budgets) {
       const fs::path md = report_file(paths, paper, b.name);
-      if (fs::exists(md)) left.push_back(fs::relative(md, paths.reports).string());
+      if (!written.count(md) && fs::exists(md)) left.insert(fs::relative(md, paths.reports).string());
     }
-  }
-  return left;
+  return {left.begin(), left.end()};
 }
 
 }  // namespace rlrepro::replicate

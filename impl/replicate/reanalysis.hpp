@@ -32,8 +32,8 @@ std::vector<std::pair<std::string, std::string>> reanalyze_archives(const Engine
                                                                     const ReanalysisOptions& options,
                                                                     const CheckRunner& checks, std::ostream& out);
 
-// Reports of `papers` at their budgets that exist under paths.reports but have no archive folder
-// among `rebuilt` (so a reanalysis leaves them as they are), as paths relative to paths.reports.
+// Report pages under paths.reports that no pair of `rebuilt` writes (so a reanalysis leaves them as
+// they are, out of the index), as paths relative to paths.reports, sorted.
 std::vector<std::string> reports_without_archive(const EnginePaths& paths,
                                                  const std::vector<std::pair<std::string, std::string>>& rebuilt);
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -57,6 +58,20 @@ TEST(Reanalysis, WhatCannotBeRebuiltIsRefusedBeforeAnythingIsAnalysed) {
   fs::create_directories(paths.results / "eac" / "short");
   e = error_of(paths, o);
   EXPECT_NE(e.find("is not empty; give an empty one"), std::string::npos) << e;
+  fs::remove_all(tmp);
+}
+
+// Pages a reanalysis does not write are named, once each; short and full share reports/<paper>.md, so
+// rebuilding spac at short covers that page whatever budget wrote it.
+TEST(Reanalysis, PagesWithoutAnArchiveAreNamedOnce) {
+  const fs::path tmp = rlrepro::testing::fresh_temp_dir("rlrepro_reanalysis_pages");
+  rp::EnginePaths paths = rp::default_paths(rp::locate_source_dir());
+  paths.reports = tmp / "reports";
+  fs::create_directories(paths.reports / "smoke");
+  for (const char* page : {"spac.md", "eac.md", "smoke/spac.md"}) rlrepro::write_file_atomic(paths.reports / page, "x\n");
+  EXPECT_EQ(rp::reports_without_archive(paths, {{"spac", "short"}}), (std::vector<std::string>{"eac.md", "smoke/spac.md"}));
+  EXPECT_EQ(rp::reports_without_archive(paths, {{"spac", "short"}, {"spac", "smoke"}, {"eac", "full"}}),
+            std::vector<std::string>{});
   fs::remove_all(tmp);
 }
 
