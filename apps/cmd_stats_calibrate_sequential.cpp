@@ -53,7 +53,7 @@ void run(Args& a) {
   a.cfg.adastop.spending = a.spending == "linear" ? st::AdaStopSpending::linear : st::AdaStopSpending::obrien_fleming;
   a.cfg.adastop.boundary = a.boundary == "reference" ? st::AdaStopBoundary::reference : st::AdaStopBoundary::two_sided;
   for (const auto& f : a.pool_files) {
-    const auto more = rlrepro::replicate::samples_in_claims(nlohmann::json::parse(rlrepro::read_file(f)));
+    const auto more = rlrepro::replicate::samples_in_claims(rlrepro::replicate::load_claims_document(f));
     a.cfg.pool.insert(a.cfg.pool.end(), more.begin(), more.end());
   }
   const auto& o = a.cfg.adastop;

@@ -4,10 +4,10 @@
 // claim (the claims are decided per task, as the papers state them).
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "replicate/claims_document.hpp"
 
 namespace rlrepro::replicate {
 
-std::string aggregate_section(const nlohmann::json& claims);
+std::string aggregate_section(const ClaimsDocument& claims);
 
 }  // namespace rlrepro::replicate

@@ -11,19 +11,18 @@
 
 namespace rlrepro::replicate {
 
-using json = nlohmann::json;
 
 namespace {
 
-json interval_json(const stats::IntervalEstimate& e) {
-  return {{"estimate", e.estimate}, {"low", e.low}, {"high", e.high}, {"resamples", e.resamples}};
+IntervalEstimateRecord interval_record(const stats::IntervalEstimate& e) {
+  return {e.estimate, e.low, e.high, e.resamples};
 }
 
 }  // namespace
 
-json aggregate_summary(const Reference& ref, const std::string& budget, const SampleSource& samples,
+std::vector<AggregateBlock> aggregate_summary(const Reference& ref, const std::string& budget, const SampleSource& samples,
                        int interval_resamples, int profile_resamples) {
-  json out = json::array();
+  std::vector<AggregateBlock> out;
   if (ref.random_return.empty() || !ref.has_budget(budget)) return out;
   MetricSpec m;
   m.metric = "final_return";
@@ -56,18 +55,17 @@ json aggregate_summary(const Reference& ref, const std::string& budget, const Sa
         best.push_back(top);
       }
     }
-    json entry = {{"groups", groups}, {"tasks", used_tasks}, {"left_out", left_out}, {"metric", "final_return"}};
+    AggregateBlock entry{groups, used_tasks, left_out, "final_return", "", {}, {}, {}};
     if (used_tasks.size() < 2) {
-      entry["skipped"] = "fewer than two tasks with runs of every group above the random policy";
+      entry.skipped = "fewer than two tasks with runs of every group above the random policy";
       out.push_back(std::move(entry));
       continue;
     }
     std::vector<stats::TaskScores> scores(groups.size());
-    json anchors = json::array();
     for (size_t t = 0, u = 0; t < tasks.size(); ++t) {
       if (u >= used_tasks.size() || used_tasks[u] != tasks[t]) continue;
       const double random = ref.random_return.at(tasks[t]), span = best[u] - random;
-      anchors.push_back({{"task", tasks[t]}, {"random", random}, {"best", best[u]}});
+      entry.anchors.push_back({tasks[t], random, best[u]});
       for (size_t g = 0; g < groups.size(); ++g) {
         std::vector<double> v;
         for (double x : raw[g][t]) v.push_back((x - random) / span);
@@ -75,24 +73,17 @@ json aggregate_summary(const Reference& ref, const std::string& budget, const Sa
       }
       ++u;
     }
-    entry["anchors"] = anchors;
     std::vector<double> taus;
     for (int i = 0; i <= 25; ++i) taus.push_back(0.05 * i);
-    json per_group = json::array();
     for (size_t g = 0; g < groups.size(); ++g) {
       Rng rng(0);
       const auto iqm = stats::iqm_with_ci(scores[g], rng, interval_resamples);
       const auto mean = stats::stratified_bootstrap_ci(scores[g], stats::aggregate_mean, rng, interval_resamples);
       const auto profile = stats::performance_profile_with_ci(scores[g], taus, rng, profile_resamples);
-      per_group.push_back({{"group", groups[g]},
-                           {"label", ref.group(groups[g]).label},
-                           {"iqm", interval_json(iqm)},
-                           {"mean", interval_json(mean)},
-                           {"profile", {{"tau", profile.taus}, {"fraction", profile.fraction}, {"low", profile.low}, {"high", profile.high}}}});
+      entry.per_group.push_back({groups[g], ref.group(groups[g]).label, interval_record(iqm), interval_record(mean),
+                                 profile.taus, profile.fraction, profile.low, profile.high});
     }
-    entry["per_group"] = per_group;
     // Probability of improvement for the paper's headline pairs: compare claims on final_return.
-    json poi = json::array();
     std::set<std::pair<std::string, std::string>> pairs;
     for (const auto& c : ref.claims) {
       if (c.kind != ClaimKind::compare || c.metric != "final_return" || !c.not_evaluated.empty() ||
@@ -109,9 +100,8 @@ json aggregate_summary(const Reference& ref, const std::string& budget, const Sa
       const auto p = stats::probability_of_improvement_with_ci(scores[static_cast<size_t>(ia - groups.begin())],
                                                                scores[static_cast<size_t>(ib - groups.begin())], rng,
                                                                interval_resamples);
-      poi.push_back({{"better", a}, {"worse", b}, {"poi", interval_json(p)}});
+      entry.probability_of_improvement.push_back({a, b, interval_record(p)});
     }
-    entry["probability_of_improvement"] = poi;
     out.push_back(std::move(entry));
   }
   return out;

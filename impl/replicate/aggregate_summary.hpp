@@ -9,15 +9,16 @@
 // compare claims on final_return inside the block. Seeded (0), so a rerun gives the same numbers.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "replicate/claim_evaluation.hpp"
+#include "replicate/claims_document.hpp"
 #include "replicate/reference.hpp"
 
 namespace rlrepro::replicate {
 
-// claims.json's "aggregates" array (empty when the paper has no [normalization]).
-nlohmann::json aggregate_summary(const Reference& ref, const std::string& budget, const SampleSource& samples,
+// claims.json's "aggregates" (empty when the paper has no [normalization]).
+std::vector<AggregateBlock> aggregate_summary(const Reference& ref, const std::string& budget, const SampleSource& samples,
                                  int interval_resamples = 50000, int profile_resamples = 2000);
 
 }  // namespace rlrepro::replicate

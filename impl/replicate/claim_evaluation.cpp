@@ -35,10 +35,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 struct Row {
-  json j;
+  ClaimRow doc;  // what claims.json says of the row
   bool usable = false;
   std::string unusable_reason;
   double p_claim = kNaN, p_opp = kNaN;
@@ -67,7 +65,7 @@ struct Row {
 
 struct Evaluated {
   const Claim* claim = nullptr;
-  json j;
+  ClaimResult doc;
   std::vector<Row> rows;
   bool decidable = false;
   std::optional<Verdict> fixed_verdict;  // when not decided by rows
@@ -89,33 +87,31 @@ MetricSpec metric_spec(const Claim& c, const Reference& ref) {
   return m;
 }
 
-json sample_json(const Reference& ref, const std::string& claim_id, const std::string& group, const std::string& env,
-                 const GroupSample& s) {
-  json j = {{"group", group},
-            {"algo", ref.group(group).algo},
-            {"env", env},
-            {"seeds", s.seeds},
-            {"samples", s.values},
-            {"n", s.values.size()},
-            {"excluded", s.excluded}};
+Measurement measurement(const Reference& ref, const std::string& claim_id, const std::string& group,
+                        const std::string& env, const GroupSample& s) {
+  Measurement j;
+  j.group = group;
+  j.algo = ref.group(group).algo;
+  j.env = env;
+  j.seeds = s.seeds;
+  j.samples = s.values;
+  j.excluded = s.excluded;
   if (!s.origins.empty()) {
-    json origins = json::array();
-    for (const auto& o : s.origins)
-      origins.push_back({{"run", o.hash}, {"commit", o.commit.empty() ? json(nullptr) : json(o.commit)}, {"dirty", o.dirty}});
-    j["origins"] = std::move(origins);
+    j.origins.emplace();
+    for (const auto& o : s.origins) j.origins->push_back({o.hash, o.commit, o.dirty});
   }
-  if (!s.values.empty()) j["mean"] = stats::mean(s.values);
+  if (!s.values.empty()) j.mean = stats::mean(s.values);
   if (s.values.size() >= 2) {
     const MeanInterval ci = t_interval(s.values);
-    j["std"] = ci.std;
-    j["ci95"] = {ci.low, ci.high};
+    j.std = ci.std;
+    j.ci95 = Interval{ci.low, ci.high};
     if (ci.std > 0) {
       Rng rng(fnv1a64(claim_id + "/" + group + "/" + env));
       stats::BootstrapOptions opt;
       opt.resamples = ref.stats.bootstrap_resamples;
       opt.method = stats::BootstrapMethod::percentile;
       const auto b = stats::bootstrap_ci(s.values, stats::mean_statistic(), rng, opt);
-      j["bootstrap_ci95"] = {b.low, b.high};
+      j.bootstrap_ci95 = Interval{b.low, b.high};
     }
   }
   return j;
@@ -152,12 +148,12 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
   Row row;
   const char* rel = c.direction == Direction::lower ? " < " : " > ";
   const std::string on_b = versus_env.empty() ? "" : " on " + env, on_w = versus_env.empty() ? "" : " on " + worse_env;
-  row.j = {{"env", env},
-           {"label", better + on_b + rel + worse + on_w},
-           {"better", sample_json(ref, c.id, better, env, sb)},
-           {"worse", sample_json(ref, c.id, worse, worse_env, sw)},
-           {"test", c.test}};
-  if (!versus_env.empty()) row.j["versus_env"] = versus_env;
+  row.doc.env = env;
+  row.doc.label = better + on_b + rel + worse + on_w;
+  row.doc.better = measurement(ref, c.id, better, env, sb);
+  row.doc.worse = measurement(ref, c.id, worse, worse_env, sw);
+  row.doc.test = c.test;
+  if (!versus_env.empty()) row.doc.versus_env = versus_env;
   const std::string rel_word = c.direction == Direction::lower ? "lower than " : "higher than ";
   row.phrase_group = better;
   row.other_group = worse;
@@ -181,19 +177,20 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
   row.usable = true;
   const double diff = stats::mean(x) - stats::mean(y);
   row.claimed_side = diff > 0;
-  json effect = {{"mean_difference", diff},
-                 {"in_claimed_direction", "positive means the claimed direction"},
-                 {"probability_of_improvement", stats::probability_of_improvement(x, y)}};
+  Effect effect;
+  effect.mean_difference = diff;
+  effect.in_claimed_direction = "positive means the claimed direction";
+  effect.probability_of_improvement = stats::probability_of_improvement(x, y);
   if (all_equal(x) && all_equal(y)) {
     // Zero spread on both sides: the order of the means is certain, the t statistic undefined.
     row.p_claim = diff > 0 ? 0.0 : 1.0;
     row.p_opp = diff < 0 ? 0.0 : 1.0;
-    row.j["note"] = "every run of both groups gave the same value; the order of the means is exact";
+    row.doc.note = "every run of both groups gave the same value; the order of the means is exact";
   } else {
     const stats::OneSidedComparison cmp = stats::one_sided_compare(x, y, ref.stats.alpha, ref.stats.target_power);
-    effect["cohens_d"] = finite_or_null(cmp.cohens_d);
-    effect["ci95"] = {cmp.ci95_low, cmp.ci95_high};
-    row.j["power"] = finite_or_null(cmp.power);
+    effect.cohens_d = cmp.cohens_d;
+    effect.ci95 = Interval{cmp.ci95_low, cmp.ci95_high};
+    row.doc.power = cmp.power;
     row.has_power = true;
     row.difference = diff;
     row.std_x = cmp.std_better;
@@ -204,10 +201,12 @@ Row compare_row(const Reference& ref, const Claim& c, const std::string& better,
     } else {
       row.p_claim = cmp.welch.p;
       row.p_opp = stats::welch_t_test(y, x, stats::Alternative::greater).p;
-      row.j["welch"] = {{"t", cmp.welch.t}, {"df", cmp.welch.df}};
+      row.doc.welch = WelchStatistics{};
+      row.doc.welch->t = cmp.welch.t;
+      row.doc.welch->df = cmp.welch.df;
     }
   }
-  row.j["effect"] = effect;
+  row.doc.effect = effect;
   return row;
 }
 
@@ -220,11 +219,11 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
   const GroupSample sb = source(second, env, m);
   Row row;
   const bool tost = c.test == "tost";
-  row.j = {{"env", env},
-           {"label", tost ? first + " ≈ " + second : first + " not worse than " + second},
-           {"first", sample_json(ref, c.id, first, env, sa)},
-           {"second", sample_json(ref, c.id, second, env, sb)},
-           {"test", c.test}};
+  row.doc.env = env;
+  row.doc.label = tost ? first + " ≈ " + second : first + " not worse than " + second;
+  row.doc.first = measurement(ref, c.id, first, env, sa);
+  row.doc.second = measurement(ref, c.id, second, env, sb);
+  row.doc.test = c.test;
   std::vector<double> x, y;
   if (!signed_pair(c, first, sa, second, sb, row, x, y)) return row;
   const double level = c.margin_of_second ? stats::mean(sb.values) : 0.5 * (stats::mean(sa.values) + stats::mean(sb.values));
@@ -242,9 +241,9 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
     row.claimed = cat("not worse than ", label_of(ref, second), " by more than ", number_text(margin));
     row.opposite = cat("worse than ", label_of(ref, second), " by more than ", number_text(margin));
   }
-  row.j["margin"] = margin;
+  row.doc.margin = margin;
   if (c.margin_rel)
-    row.j["margin_rule"] = cat(*c.margin_rel, " x |", c.margin_of_second ? cat(label_of(ref, second), "'s mean") : "mean of the two group means",
+    row.doc.margin_rule = cat(*c.margin_rel, " x |", c.margin_of_second ? cat(label_of(ref, second), "'s mean") : "mean of the two group means",
                                c.origin_for(env) != 0 ? cat(" - ", number_text(c.origin_for(env))) : std::string(), "|",
                                c.margin_floor_sd > 0 ? cat(", at least ", number_text(c.margin_floor_sd), " x ", label_of(ref, second),
                                                            "'s across-seed sd (", number_text(spread_floor), ")")
@@ -257,22 +256,27 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
   const double diff = stats::mean(x) - stats::mean(y);
   const double low = -margin, high = tost ? margin : INFINITY;
   row.claimed_side = diff > low && diff < high;
-  json effect = {{"mean_difference", diff}, {"region", {low, tost ? json(high) : json("inf")}}};
+  Effect effect;
+  effect.mean_difference = diff;
+  effect.region = Interval{low, high};  // high: +inf for non-inferiority
   if (all_equal(x) && all_equal(y)) {
     // Zero spread: the difference is known exactly.
     const bool inside = diff > low && diff < high;
     row.p_claim = inside ? 0.0 : 1.0;
     row.p_opp = inside ? 1.0 : 0.0;
-    row.j["note"] = "every run of both groups gave the same value; the difference is exact";
+    row.doc.note = "every run of both groups gave the same value; the difference is exact";
   } else {
     // The non-inferiority test is the lower half of TOST over (-margin, margin): its p-values at
     // the lower bound do not depend on the upper one.
     const stats::TostResult t = stats::welch_tost(x, y, -margin, margin);
     const auto ci = stats::welch_difference_interval(x, y, 1.0 - 2.0 * ref.stats.alpha);
     const auto ci95 = stats::welch_difference_interval(x, y, 0.95);
-    effect["ci_1m2alpha"] = {ci.low, ci.high};
-    effect["ci95"] = {ci95.low, ci95.high};
-    row.j["welch"] = {{"df", t.df}, {"t_low", t.t_low}, {"standard_error", t.standard_error}};
+    effect.ci_1m2alpha = Interval{ci.low, ci.high};
+    effect.ci95 = Interval{ci95.low, ci95.high};
+    row.doc.welch = WelchStatistics{};
+    row.doc.welch->df = t.df;
+    row.doc.welch->t_low = t.t_low;
+    row.doc.welch->standard_error = t.standard_error;
     // Power at the observed difference and spreads, at alpha (stats/power.hpp: Satterthwaite's model
     // of the standard error; non-inferiority by the noncentral t, TOST by the joint probability).
     const double sx = stats::sample_std(x), sy = stats::sample_std(y);
@@ -280,9 +284,9 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
     const double alpha = ref.stats.alpha;
     row.has_power = !tost || alpha < 0.5;  // TOST at alpha >= 0.5 is degenerate (t_c <= 0)
     if (row.has_power) {
-      row.j["power"] = finite_or_null(tost ? stats::tost_power(diff, sx, nx, sy, ny, margin, alpha)
-                                           : stats::noninferiority_power(diff, sx, nx, sy, ny, margin, alpha));
-      row.j["power_method"] = tost ? "joint probability of the two one-sided Welch rejections, Satterthwaite df"
+      row.doc.power = tost ? stats::tost_power(diff, sx, nx, sy, ny, margin, alpha)
+                           : stats::noninferiority_power(diff, sx, nx, sy, ny, margin, alpha);
+      row.doc.power_method = tost ? "joint probability of the two one-sided Welch rejections, Satterthwaite df"
                                    : "noncentral t at -margin, Satterthwaite df";
     }
     row.difference = diff;
@@ -291,7 +295,7 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
     row.margin = margin;
     row.margin_test = tost ? stats::MarginTest::tost : stats::MarginTest::noninferiority;
     if (tost) {
-      row.j["welch"]["t_high"] = t.t_high;
+      row.doc.welch->t_high = t.t_high;
       row.p_claim = t.p;
       // Outside the region on either side: the two one-sided tests, Bonferroni over the two sides.
       row.p_opp = std::min(1.0, 2.0 * std::min(t.p_below_low, t.p_above_high));
@@ -300,7 +304,7 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
       row.p_opp = t.p_below_low;
     }
   }
-  row.j["effect"] = effect;
+  row.doc.effect = effect;
   return row;
 }
 
@@ -309,12 +313,12 @@ Row value_row(const Reference& ref, const Claim& c, const std::string& env, cons
   const GroupSample s = source(c.group, env, m);
   const double value = c.values.at(env);
   Row row;
-  row.j = {{"env", env},
-           {"label", cat(c.group, " = ", number_text(value), " (", c.value_label, ")")},
-           {"sample", sample_json(ref, c.id, c.group, env, s)},
-           {"value", value},
-           {"value_label", c.value_label},
-           {"test", c.test}};
+  row.doc.env = env;
+  row.doc.label = cat(c.group, " = ", number_text(value), " (", c.value_label, ")");
+  row.doc.sample = measurement(ref, c.id, c.group, env, s);
+  row.doc.value = value;
+  row.doc.value_label = c.value_label;
+  row.doc.test = c.test;
   row.phrase_group = c.group;
   row.subject = row.opposite_subject = label_of(ref, c.group);
   const double tol =
@@ -334,7 +338,7 @@ Row value_row(const Reference& ref, const Claim& c, const std::string& env, cons
   using stats::Alternative;
   if (c.test == "equivalence") {
     row.claimed_side = std::fabs(stats::mean(s.values) - value) < tol;
-    row.j["tolerance"] = tol;
+    row.doc.tolerance = tol;
     row.p_claim = std::max(one_sample_t_p(s.values, value - tol, Alternative::greater),
                            one_sample_t_p(s.values, value + tol, Alternative::less));
     row.p_opp = std::min(1.0, 2.0 * std::min(one_sample_t_p(s.values, value - tol, Alternative::less),
@@ -350,12 +354,12 @@ Row threshold_row(const Reference& ref, const Claim& c, const std::string& env, 
   const MetricSpec m = metric_spec(c, ref);
   const GroupSample s = source(c.group, env, m);
   Row row;
-  row.j = {{"env", env},
-           {"label", cat(c.group, " ", c.op, " ", number_text(c.bound))},
-           {"sample", sample_json(ref, c.id, c.group, env, s)},
-           {"bound", c.bound},
-           {"op", c.op},
-           {"test", c.test}};
+  row.doc.env = env;
+  row.doc.label = cat(c.group, " ", c.op, " ", number_text(c.bound));
+  row.doc.sample = measurement(ref, c.id, c.group, env, s);
+  row.doc.bound = c.bound;
+  row.doc.op = c.op;
+  row.doc.test = c.test;
   row.phrase_group = c.group;
   row.subject = row.opposite_subject = label_of(ref, c.group);
   row.claimed = cat(c.op == ">" ? "above " : "below ", number_text(c.bound));
@@ -393,26 +397,26 @@ double range_of_means(const std::vector<std::vector<double>>& groups) {
 Row sensitivity_row(const Reference& ref, const Claim& c, const std::string& env, const SampleSource& source) {
   const MetricSpec m = metric_spec(c, ref);
   Row row;
-  row.j = {{"env", env},
-           {"label", cat("range(", join(c.sensitive), ") > range(", join(c.stable), ")")},
-           {"test", c.test}};
+  row.doc.env = env;
+  row.doc.label = cat("range(", join(c.sensitive), ") > range(", join(c.stable), ")");
+  row.doc.test = c.test;
   std::vector<std::vector<double>> stable, sensitive;
-  json js = json::array(), jn = json::array();
+  std::vector<Measurement> js, jn;
   std::string short_of;
   for (const auto& g : c.stable) {
     const GroupSample s = source(g, env, m);
-    js.push_back(sample_json(ref, c.id, g, env, s));
+    js.push_back(measurement(ref, c.id, g, env, s));
     if (s.values.size() < 2) short_of += cat(" ", g, ": ", s.values.size());
     stable.push_back(s.values);
   }
   for (const auto& g : c.sensitive) {
     const GroupSample s = source(g, env, m);
-    jn.push_back(sample_json(ref, c.id, g, env, s));
+    jn.push_back(measurement(ref, c.id, g, env, s));
     if (s.values.size() < 2) short_of += cat(" ", g, ": ", s.values.size());
     sensitive.push_back(s.values);
   }
-  row.j["stable"] = js;
-  row.j["sensitive"] = jn;
+  row.doc.stable = std::move(js);
+  row.doc.sensitive = std::move(jn);
   std::vector<std::string> stable_labels, sensitive_labels;
   for (const auto& g : c.stable) stable_labels.push_back(label_of(ref, g));
   for (const auto& g : c.sensitive) sensitive_labels.push_back(label_of(ref, g));
@@ -451,11 +455,12 @@ Row sensitivity_row(const Reference& ref, const Claim& c, const std::string& env
   std::sort(reps.begin(), reps.end());
   row.p_claim = (at_most_zero + 1.0) / (B + 1.0);
   row.p_opp = (at_least_zero + 1.0) / (B + 1.0);
-  row.j["range_stable"] = r_stable;
-  row.j["range_sensitive"] = r_sensitive;
-  row.j["effect"] = {{"range_difference", d},
-                     {"ci95", {stats::quantile_sorted(reps, 0.025), stats::quantile_sorted(reps, 0.975)}},
-                     {"resamples", B}};
+  row.doc.range_stable = r_stable;
+  row.doc.range_sensitive = r_sensitive;
+  row.doc.effect = Effect{};
+  row.doc.effect->range_difference = d;
+  row.doc.effect->ci95 = Interval{stats::quantile_sorted(reps, 0.025), stats::quantile_sorted(reps, 0.975)};
+  row.doc.effect->resamples = B;
   return row;
 }
 
@@ -467,7 +472,9 @@ std::vector<Row> rows_of(const Reference& ref, const Claim& c, const SampleSourc
     } catch (const std::exception& e) {
       // A claim whose runs failed or whose curves lack a column must not stop the analysis.
       Row r;
-      r.j = {{"env", env}, {"label", label}, {"test", c.test}};
+      r.doc.env = env;
+      r.doc.label = label;
+      r.doc.test = c.test;
       r.unusable_reason = cat("could not be computed: ", e.what());
       rows.push_back(std::move(r));
     }
@@ -576,7 +583,7 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
     r.reason = r.unusable_reason;
     return;
   }
-  const double pc = r.j.value("p_adjusted", kNaN), po = r.j.value("p_opposite_adjusted", kNaN);
+  const double pc = r.doc.p_adjusted.value_or(kNaN), po = r.doc.p_opposite_adjusted.value_or(kNaN);
   const int F = std::max(1, family_size);
   const std::string of = cat(" of ", F);
   const double a_strict = alpha / F;
@@ -612,9 +619,7 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
                        tost ? a_strict / 2 : a_strict, target_power);
     else
       need = seeds_for(r, -r.difference, a_strict, target_power);
-    if (need)
-      r.j["seeds_needed_opposite"] = {{"reached", need->reached}, {"seeds", need->seeds}, {"alpha", a_strict},
-                                      {"target_power", target_power}};
+    if (need) r.doc.seeds_needed_opposite = SeedsNeededRecord{need->reached, need->seeds, a_strict, target_power};
     r.reason = cat("observed: ", r.opposite_subject, " ", r.opposite, " ", where, ", not significant (Holm p = ",
                    fmt_p(po), of, ", raw ", fmt_p(r.p_opp), ")",
                    seeds_text(need, target_power, F, "decide this opposite direction"));
@@ -627,17 +632,15 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
   } else {
     need = seeds_for(r, r.difference, a_strict, target_power);
   }
-  if (need)
-    r.j["seeds_needed"] = {{"reached", need->reached}, {"seeds", need->seeds}, {"alpha", a_strict},
-                           {"target_power", target_power}};
+  if (need) r.doc.seeds_needed = SeedsNeededRecord{need->reached, need->seeds, a_strict, target_power};
   const std::string power =
-      r.j.contains("power") && r.j["power"].is_number() ? cat("; power ", fmt_p(r.j["power"].get<double>()), " at the observed effect") : "";
+      r.doc.power && std::isfinite(*r.doc.power) ? cat("; power ", fmt_p(*r.doc.power), " at the observed effect") : "";
   r.reason = cat("observed: ", r.subject, " ", r.claimed, " ", where, ", not significant (Holm p = ", fmt_p(pc), of,
                  ", raw ", fmt_p(r.p_claim), ")", power, seeds_text(need, target_power, F, "give"));
 }
 
 // A row's short name in a claim's reason: "InvertedPendulum-v4 spac > ppo".
-std::string row_name(const Row& r) { return cat(r.j.value("env", ""), " ", r.j.value("label", "")); }
+std::string row_name(const Row& r) { return cat(r.doc.env, " ", r.doc.label); }
 
 // The claim's verdict from its rows (require = all: every row must be reproduced; any: one is
 // enough), and a reason that names the rows that decided it.
@@ -695,14 +698,14 @@ Verdict aggregate(const std::vector<Row>& rows, const std::string& require, std:
 
 // kind count: an env is a win when `better` beats every one of `worse` there (all its rows
 // reproduced), a loss when some row shows the opposite, undecided otherwise.
-Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::string& reason, json& per_env) {
+Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::string& reason, std::vector<EnvOutcome>& per_env) {
   int wins = 0, losses = 0;
-  per_env = json::array();
+  per_env.clear();
   std::vector<std::string> won, lost;
   for (const auto& env : c.envs) {
     int rep = 0, opp = 0, total = 0;
     for (const auto& r : rows) {
-      if (r.j.value("env", "") != env) continue;
+      if (r.doc.env != env) continue;
       ++total;
       rep += r.verdict == Verdict::reproduced;
       opp += r.verdict == Verdict::not_reproduced;
@@ -713,7 +716,7 @@ Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::strin
       // group beats every one of them.
       auto verdict_of = [&](const std::string& b, const std::string& w) {
         for (const auto& r : rows)
-          if (r.j.value("env", "") == env && r.phrase_group == b && r.other_group == w) return r.verdict;
+          if (r.doc.env == env && r.phrase_group == b && r.other_group == w) return r.verdict;
         return Verdict::inconclusive;
       };
       bool won = false, lost = false;
@@ -731,7 +734,7 @@ Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::strin
     }
     if (std::string(outcome) == "win") ++wins, won.push_back(env);
     if (std::string(outcome) == "loss") ++losses, lost.push_back(env);
-    per_env.push_back({{"env", env}, {"outcome", outcome}, {"rows", total}, {"reproduced", rep}, {"opposite", opp}});
+    per_env.push_back({env, outcome, total, rep, opp});
   }
   const int n = static_cast<int>(c.envs.size());
   const int undecided = n - wins - losses;
@@ -791,21 +794,22 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
                                seed_range(used), "), statistic ", g3(d.statistic), " against boundary ",
                                std::isfinite(boundary) ? g3(boundary) : std::string("none yet"), "; alpha ",
                                fmt_level(out.alpha), " over ", comparisons, " comparisons");
-  const double diff = r.j.contains("effect") ? r.j["effect"].value("mean_difference", 0.0) : 0.0;
+  const double diff = r.doc.effect ? r.doc.effect->mean_difference.value_or(0.0) : 0.0;
   const std::string observed =
       diff == 0 ? cat("equal means ", where)
                 : cat(diff > 0 ? r.subject + " " + r.claimed : r.opposite_subject + " " + r.opposite, " ", where);
-  r.j["adastop"] = {{"decision", stats::adastop_decision_text(d.decision)},
-                    {"interim", interims},
-                    {"of", q.K},
-                    {"seeds_per_group", seeds},
-                    {"seeds", used},
-                    {"statistic", d.statistic},
-                    {"boundary", std::isfinite(boundary) ? json(boundary) : json(nullptr)},
-                    {"scale", out.scale[c]},
-                    {"alpha", out.alpha},
-                    {"comparisons", comparisons}};
-  r.j["test"] = "adastop";
+  r.doc.adastop = AdaStopRecord{stats::adastop_decision_text(d.decision),
+                                interims,
+                                q.K,
+                                seeds,
+                                used,
+                                d.statistic,
+                                boundary,  // written as null when there is none yet
+                                out.scale[c],
+                                out.alpha,
+                                comparisons,
+                                std::nullopt};
+  r.doc.test = "adastop";
   r.sequential = true;
   switch (d.decision) {
     case stats::AdaStopDecision::larger:
@@ -829,7 +833,7 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
         if (need.reached)
           expected_last_stage = std::clamp((need.seeds + q.n - 1) / q.n, out.interims_run + 1, q.K);
       }
-      r.j["adastop"]["expected_last_stage"] = expected_last_stage;
+      r.doc.adastop->expected_last_stage = expected_last_stage;
       r.verdict = Verdict::inconclusive;
       r.reason = cat("open after ", out.interims_run, " of ", q.K, " interims",
                      out.waiting.empty() ? std::string() : cat(" (", out.waiting, ")"), "; observed: ", observed, " (",
@@ -839,23 +843,30 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
   }
 }
 
-json claim_header(const Claim& c) {
-  json j = {{"id", c.id}, {"says", c.says}, {"where", c.where}, {"kind", to_string(c.kind)}, {"budgets", c.budgets}};
-  if (!c.note.empty()) j["note"] = c.note;
-  if (!c.metric.empty()) j["metric"] = c.metric;
-  if (!c.column.empty()) j["column"] = c.column;  // the diagnostic column mean_q / loss_variance read
-  if (c.window) j["window"] = {c.window->first, c.window->second};
-  if (!c.test.empty()) j["test"] = c.test;
-  if (c.direction) j["direction"] = to_string(*c.direction);
-  if (!c.envs.empty()) j["envs"] = c.envs;
-  if (c.kind != ClaimKind::count) j["require"] = c.require;
-  j["groups"] = c.groups();
-  if (c.kind == ClaimKind::analytic) j["check"] = c.check;
-  if (c.margin) j["margin"] = *c.margin;
-  if (!c.margins.empty()) j["margin"] = c.margins;
-  if (c.margin_rel) j["margin_rel"] = *c.margin_rel;
-  if (c.at_least) j["at_least"] = *c.at_least;
-  if (c.at_most) j["at_most"] = *c.at_most;
+// The claim as read from the reference file, as claims.json repeats it.
+ClaimResult claim_header(const Claim& c) {
+  ClaimResult j;
+  j.id = c.id;
+  j.says = c.says;
+  j.where = c.where;
+  j.kind = c.kind;
+  j.budgets = c.budgets;
+  j.note = c.note;
+  j.metric = c.metric;
+  j.column = c.column;  // the diagnostic column mean_q / loss_variance read
+  j.window = c.window;
+  j.test = c.test;
+  j.direction = c.direction;
+  j.envs = c.envs;
+  if (c.kind != ClaimKind::count) j.require = c.require;
+  j.groups = c.groups();
+  if (c.kind == ClaimKind::analytic) j.check = c.check;
+  j.margin = c.margin;
+  j.margin_per_env = c.margins;
+  j.margin_rel = c.margin_rel;
+  j.at_least = c.at_least;
+  j.at_most = c.at_most;
+  j.evidence = c.kind == ClaimKind::analytic ? Evidence::check : Evidence::empirical;
   return j;
 }
 
@@ -879,29 +890,26 @@ RunOrigin run_origin(const RunRecord& run) {
   return o;
 }
 
-json provenance_of(const std::vector<RunOrigin>& origins) {
+Provenance provenance_of(const std::vector<RunOrigin>& origins) {
   std::map<std::pair<std::string, bool>, std::set<std::string>> runs_by_build;
   std::map<std::string, std::set<std::string>> imported_by_source;  // published curves: no build made them
   for (const auto& o : origins) {
     if (!o.imported.empty()) imported_by_source[o.imported].insert(o.hash);
     else runs_by_build[{o.commit, o.dirty}].insert(o.hash);
   }
-  json imported = json::array();
-  for (const auto& [source, hashes] : imported_by_source) imported.push_back({{"source", source}, {"runs", hashes.size()}});
-  json builds = json::array();
+  Provenance p;
+  for (const auto& [source, hashes] : imported_by_source) p.imported.push_back({source, static_cast<int>(hashes.size())});
   std::set<std::string> commits;
   int dirty_runs = 0, unknown_runs = 0, total = 0;
   for (const auto& [build, hashes] : runs_by_build) {
     const int n = static_cast<int>(hashes.size());
-    builds.push_back({{"commit", build.first.empty() ? json(nullptr) : json(build.first)},
-                      {"dirty", build.second},
-                      {"runs", n}});
+    p.run_builds.push_back({build.first, build.second, n});
     total += n;
     if (build.first.empty()) unknown_runs += n;
     else commits.insert(build.first);
     if (build.second) dirty_runs += n;
   }
-  std::vector<std::string> warnings;
+  std::vector<std::string>& warnings = p.warnings;
   if (commits.size() > 1)
     warnings.push_back(cat("the runs were made by ", commits.size(), " different commits (run folders are keyed by "
                            "spec, not by code version, so finished runs are reused across commits)"));
@@ -909,12 +917,11 @@ json provenance_of(const std::vector<RunOrigin>& origins) {
     warnings.push_back(cat(dirty_runs, " of ", total, " runs were built from a tree with uncommitted changes, so no "
                            "commit reproduces them exactly"));
   if (unknown_runs > 0) warnings.push_back(cat(unknown_runs, " of ", total, " runs record no commit"));
-  return {{"analysis", {{"commit", build::git_commit()}, {"dirty", build::git_dirty()}}},
-          {"runs", total},
-          {"run_builds", builds},
-          {"imported", imported},
-          {"single_clean_commit", commits.size() <= 1 && dirty_runs == 0 && unknown_runs == 0},
-          {"warnings", warnings}};
+  p.analysis_commit = build::git_commit();
+  p.analysis_dirty = build::git_dirty();
+  p.runs = total;
+  p.single_clean_commit = commits.size() <= 1 && dirty_runs == 0 && unknown_runs == 0;
+  return p;
 }
 
 SampleSource samples_from_runs(const RunIndex& runs) {
@@ -922,7 +929,7 @@ SampleSource samples_from_runs(const RunIndex& runs) {
     GroupSample s;
     for (const RunRecord* r : runs.select(group, env)) {
       if (r->status != "complete") {
-        s.excluded.push_back({{"seed", r->seed}, {"status", r->status}, {"message", r->message}});
+        s.excluded.push_back({r->seed, r->status, r->message});
         continue;
       }
       try {
@@ -934,14 +941,14 @@ SampleSource samples_from_runs(const RunIndex& runs) {
         s.values.push_back(v);
         s.origins.push_back(run_origin(*r));
       } catch (const std::exception& e) {
-        s.excluded.push_back({{"seed", r->seed}, {"status", "unusable"}, {"message", e.what()}});
+        s.excluded.push_back({r->seed, "unusable", e.what()});
       }
     }
     return s;
   };
 }
 
-json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
+ClaimsDocument evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
   std::vector<Evaluated> all;
   // A budget `like` another is decided as that one (its claims, its exclusions).
   const std::string claims_budget_name =
@@ -956,7 +963,7 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
   for (const auto& c : ref.claims) {
     Evaluated e;
     e.claim = &c;
-    e.j = claim_header(c);
+    e.doc = claim_header(c);
     std::vector<std::string> missing;
     if (c.not_evaluated.empty())
       for (const auto& g : c.groups()) {
@@ -985,11 +992,11 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
             e.fixed_reason = cat("check ", c.check, " is not available");
             e.fixed_verdict = Verdict::not_evaluated;
           } else {
-            e.j["check_result"] = *result;
-            const bool pass = result->value("pass", false);
+            e.doc.check_result = read_check_record(*result);
+            const bool pass = e.doc.check_result->pass;
             e.fixed_verdict = pass ? Verdict::check_passes : Verdict::check_fails;
             int parts = 0, passed = 0;
-            for (const auto& part : result->value("parts", json::array())) ++parts, passed += part.value("pass", false);
+            for (const auto& part : e.doc.check_result->parts) ++parts, passed += part.pass;
             e.fixed_reason = cat("check ", c.check, pass ? " passes" : " fails", " (", passed, " of ", parts, " parts)");
           }
         } catch (const std::exception& ex) {
@@ -1014,7 +1021,7 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
     if (e.decidable)
       for (auto& r : e.rows)
         for (const auto& x : e.claim->exclusions)
-          if (x.covers(claims_budget_name, r.j.value("env", ""), r.other_group)) r.excluded = &x;
+          if (x.covers(claims_budget_name, r.doc.env, r.other_group)) r.excluded = &x;
 
   // A sequential budget: the comparison rows (one comparison per distinct key) go to AdaStop, the
   // others to the fixed-sample Holm families; alpha is split by their numbers (SCHEMA.md).
@@ -1044,13 +1051,13 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
     std::vector<double> p;
     for (Row* r : rows) p.push_back(claimed ? r->p_claim : r->p_opp);
     const auto adj = stats::holm_adjust(p);
-    for (size_t i = 0; i < rows.size(); ++i) rows[i]->j[claimed ? "p_adjusted" : "p_opposite_adjusted"] = adj[i];
+    for (size_t i = 0; i < rows.size(); ++i) (claimed ? rows[i]->doc.p_adjusted : rows[i]->doc.p_opposite_adjusted) = adj[i];
   };
   adjust(claim_rows, true);
   adjust(opp_rows, false);
   const int family = static_cast<int>(std::max(claim_rows.size(), opp_rows.size()));
   double alpha_fixed = ref.stats.alpha;
-  json sequential_json;
+  SequentialRecord sequential_doc;
   std::optional<SequentialOutcome> seq;
   if (ctx.sequential) {
     // The split is fixed by the claims and the budget, not by which runs happen to be usable: C
@@ -1064,46 +1071,45 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
     alpha_fixed = ref.stats.alpha - alpha_seq;
     seq = decide_sequentially(*ctx.sequential, alpha_seq, comparisons);
     const SequentialDesign& q = *ctx.sequential->sequential;
-    json open = json::array();
-    for (const auto& [g, env] : seq->open_pairs) open.push_back({g, env});
-    sequential_json = {{"n", q.n},
-                       {"K", q.K},
-                       {"spending", q.spending},
-                       {"permutations", q.permutations},
-                       {"seed", q.seed},
-                       {"boundary", "two-sided"},
-                       {"comparisons", C},
-                       {"alpha_comparisons", alpha_seq},
-                       {"alpha_other_rows", alpha_fixed},
-                       {"other_rows", O},
-                       {"interims_run", seq->interims_run},
-                       {"done", seq->done},
-                       {"boundaries", seq->boundaries},
-                       {"level_spent", seq->level_spent},
-                       {"next_stage", seq->next_stage},
-                       {"waiting", seq->waiting},
-                       {"open_pairs", open}};
+    SequentialRecord& r = sequential_doc;
+    r.n = q.n;
+    r.K = q.K;
+    r.spending = q.spending;
+    r.permutations = q.permutations;
+    r.seed = q.seed;
+    r.boundary = "two-sided";
+    r.comparisons = C;
+    r.alpha_comparisons = alpha_seq;
+    r.alpha_other_rows = alpha_fixed;
+    r.other_rows = O;
+    r.interims_run = seq->interims_run;
+    r.done = seq->done;
+    r.boundaries = seq->boundaries;
+    r.level_spent = seq->level_spent;
+    r.next_stage = seq->next_stage;
+    r.waiting = seq->waiting;
+    r.open_pairs.assign(seq->open_pairs.begin(), seq->open_pairs.end());
   }
 
   std::map<std::pair<std::string, std::string>, int> expected_last;  // open pairs: expected last stage
-  json claims = json::array();
+  ClaimsDocument result;
   // Empirical claims and implementation checks are counted apart: a passing check is not a
   // reproduced claim. Rows are counted too: how many of the tested comparisons were decided.
-  std::map<std::string, int> empirical, checks;
+  std::map<Verdict, int> empirical, checks;
   int rows_tested = 0, rows_decided = 0;
   for (auto& e : all) {
     for (auto& r : e.rows) {
       if (e.decidable && r.excluded) {
         r.verdict = Verdict::not_at_budget;
         r.reason = cat("not tested at this budget by rule ", r.excluded->rule, " (SCHEMA.md): ", r.excluded->reason);
-        r.j["excluded_by"] = {{"rule", r.excluded->rule}, {"reason", r.excluded->reason}};
+        r.doc.excluded_by = ExclusionRecord{r.excluded->rule, r.excluded->reason};
       } else if (e.decidable && seq && r.comparison) {
-        const std::string env = r.j.value("env", "");
+        const std::string& env = r.doc.env;
         const std::string phrase = metric_phrase(ref, *e.claim, ctx.budget, r.phrase_group, env);
-        r.j.erase("p_adjusted");
-        r.j.erase("p_opposite_adjusted");
+        r.doc.p_adjusted.reset();
+        r.doc.p_opposite_adjusted.reset();
         int last = 0;
-        decide_sequential_row(r, r.j.contains("versus_env") ? cat("in ", phrase) : cat("on ", env, " in ", phrase), *seq,
+        decide_sequential_row(r, r.doc.versus_env ? cat("in ", phrase) : cat("on ", env, " in ", phrase), *seq,
                               comparison_of.at(r.comparison_key), *ctx.sequential, static_cast<int>(comparisons.size()),
                               ref.stats.target_power, last);
         for (const auto& pair : {std::make_pair(r.phrase_group, r.better_env), std::make_pair(r.other_group, r.worse_env)})
@@ -1111,28 +1117,28 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
         ++rows_tested;
         rows_decided += is_decided(r.verdict);
       } else if (e.decidable) {
-        r.j["p"] = finite_or_null(r.p_claim);
-        r.j["p_opposite"] = finite_or_null(r.p_opp);
-        r.j["family_size"] = family;
-        const std::string env = r.j.value("env", "");
+        r.doc.p = r.p_claim;  // null in the file when not finite
+        r.doc.p_opposite = r.p_opp;
+        r.doc.family_size = family;
+        const std::string& env = r.doc.env;
         const std::string phrase = metric_phrase(ref, *e.claim, ctx.budget, r.phrase_group, env);
-        decide_row(r, r.j.contains("versus_env") ? cat("in ", phrase) : cat("on ", env, " in ", phrase),
+        decide_row(r, r.doc.versus_env ? cat("in ", phrase) : cat("on ", env, " in ", phrase),
                    alpha_fixed, family, ref.stats.target_power);
         // The paper's one rule for margins, tolerances and bounds, on every line that uses one.
-        if (!ref.stats.margin_rule.empty() && (r.j.contains("margin") || r.j.contains("tolerance") || r.j.contains("bound")))
+        if (!ref.stats.margin_rule.empty() && (r.doc.margin || r.doc.tolerance || r.doc.bound))
           r.reason += cat(" [margin rule: ", ref.stats.margin_rule, "]");
         ++rows_tested;
         rows_decided += is_decided(r.verdict);
       } else {
         // Not tested at this budget: the measured values only, no p-values (they would read like
         // evidence for or against a claim that this budget cannot decide).
-        r.j.erase("p_adjusted");
-        r.j.erase("p_opposite_adjusted");
+        r.doc.p_adjusted.reset();
+        r.doc.p_opposite_adjusted.reset();
         r.verdict = *e.fixed_verdict;
         r.reason = r.usable ? "measured values shown; not tested at this budget" : r.unusable_reason;
       }
-      r.j["verdict"] = verdict_text(r.verdict);
-      r.j["reason"] = r.reason;
+      r.doc.verdict = r.verdict;
+      r.doc.reason = r.reason;
     }
     Verdict verdict = e.fixed_verdict.value_or(Verdict::inconclusive);
     std::string reason = e.fixed_reason;
@@ -1144,9 +1150,9 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
         else exclusions.push_back(cat(row_name(r), " (", r.excluded->rule, ")"));
       }
       if (e.claim->kind == ClaimKind::count) {
-        json per_env;
+        std::vector<EnvOutcome> per_env;
         verdict = aggregate_count(*e.claim, e.rows, reason, per_env);  // an excluded env counts as undecided
-        e.j["envs_outcome"] = std::move(per_env);
+        e.doc.envs_outcome = std::move(per_env);
       } else if (tested.empty() && !e.rows.empty()) {
         verdict = Verdict::not_at_budget;
         reason = cat("every row is excluded at this budget: ", join(exclusions));
@@ -1156,40 +1162,35 @@ json evaluate_claims(const Reference& ref, const EvaluationContext& ctx) {
       if (!exclusions.empty() && verdict != Verdict::not_at_budget)
         reason += cat("; not tested at this budget: ", join(exclusions));
     }
-    e.j["verdict"] = verdict_text(verdict);
-    e.j["reason"] = reason;
-    e.j["decidable"] = e.decidable;
-    e.j["evidence"] = e.claim->kind == ClaimKind::analytic ? "check" : "empirical";
-    json rows = json::array();
-    for (auto& r : e.rows) rows.push_back(std::move(r.j));
-    e.j["rows"] = std::move(rows);
-    ++(e.claim->kind == ClaimKind::analytic ? checks : empirical)[verdict_text(verdict)];
-    claims.push_back(std::move(e.j));
+    e.doc.verdict = verdict;
+    e.doc.reason = reason;
+    e.doc.decidable = e.decidable;
+    for (auto& r : e.rows) e.doc.rows.push_back(std::move(r.doc));
+    ++(e.doc.evidence == Evidence::check ? checks : empirical)[verdict];
+    result.claims.push_back(std::move(e.doc));
   }
-  json result = {{"paper", ref.id},
-          {"title", ref.title},
-          {"budget", ctx.budget},
-          {"alpha", ref.stats.alpha},
-          {"target_power", ref.stats.target_power},
-          {"final_k", ref.stats.final_k},
-          {"holm_family_size", family},
-          {"rows_tested", rows_tested},
-          {"rows_decided", rows_decided},
-          {"commit", build::git_commit()},
-          {"dirty", build::git_dirty()},
-          {"provenance", provenance_of(origins)},
-          {"summary", {{"empirical", empirical}, {"checks", checks}}},
-          {"claims", claims}};
+  result.paper = ref.id;
+  result.title = ref.title;
+  result.budget = ctx.budget;
+  result.alpha = ref.stats.alpha;
+  result.target_power = ref.stats.target_power;
+  result.final_k = ref.stats.final_k;
+  result.holm_family_size = family;
+  result.rows_tested = rows_tested;
+  result.rows_decided = rows_decided;
+  result.commit = build::git_commit();
+  result.dirty = build::git_dirty();
+  result.provenance = provenance_of(origins);
+  result.empirical = std::move(empirical);
+  result.checks = std::move(checks);
   if (!ref.random_return.empty()) {
-    result["normalization"] = {{"random", ref.random_return}, {"source", ref.normalization_source}};
-    result["aggregates"] = aggregate_summary(ref, ctx.budget, ctx.samples);
+    result.normalization.emplace(ref.random_return, ref.normalization_source);
+    result.aggregates = aggregate_summary(ref, ctx.budget, ctx.samples);
   }
   if (seq) {
-    json expected = json::array();
-    for (const auto& [pair, stage] : expected_last) expected.push_back({pair.first, pair.second, stage});
-    sequential_json["expected_last_stage"] = std::move(expected);
-    result["sequential"] = std::move(sequential_json);
-    result["alpha_other_rows"] = alpha_fixed;
+    for (const auto& [pair, stage] : expected_last) sequential_doc.expected_last_stage.push_back({pair.first, pair.second, stage});
+    result.sequential = std::move(sequential_doc);
+    result.alpha_other_rows = alpha_fixed;
   }
   return result;
 }

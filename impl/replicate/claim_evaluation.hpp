@@ -2,8 +2,8 @@
 // Every claim of a paper against what was measured at one budget: per claim its rows (one per env,
 // and per compared pair), the per-seed samples each row was decided on, effect sizes, intervals,
 // raw and Holm-adjusted p-values, power, seeds needed and the verdict. The output is the
-// results/<paper>/<budget>/claims.json document; every number in it can be recomputed from the
-// samples it carries.
+// results/<paper>/<budget>/claims.json document (its types: replicate/claims_document.hpp); every
+// number in it can be recomputed from the samples it carries.
 //
 // Verdicts: replicate/verdict.hpp and reference/SCHEMA.md ("Verdicts"). Each decided row carries
 // both directions' p-values (raw and Holm-adjusted over every tested row of the paper at this
@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "replicate/claims_document.hpp"
 #include "replicate/curve.hpp"
 #include "replicate/reference.hpp"
 #include "replicate/run_index.hpp"
@@ -39,13 +40,13 @@ struct GroupSample {
   std::vector<uint64_t> seeds;
   std::vector<double> values;
   std::vector<RunOrigin> origins;  // aligned with values; may be empty (synthetic samples)
-  nlohmann::json excluded = nlohmann::json::array();  // [{seed, status, message}]
+  std::vector<ExcludedRun> excluded;
 };
 RunOrigin run_origin(const RunRecord& run);  // reads the run's config.json
 // claims.json's "provenance": the analysing build, every (commit, dirty) that made the runs the
 // samples came from with its number of runs (counted once per run folder), and warnings when they
 // come from more than one commit, from a dirty tree, or from no recorded commit.
-nlohmann::json provenance_of(const std::vector<RunOrigin>& origins);
+Provenance provenance_of(const std::vector<RunOrigin>& origins);
 
 using SampleSource = std::function<GroupSample(const std::string& group, const std::string& env, const MetricSpec&)>;
 SampleSource samples_from_runs(const RunIndex& runs);
@@ -64,6 +65,6 @@ struct EvaluationContext {
   CheckRunner checks;
 };
 
-nlohmann::json evaluate_claims(const Reference& ref, const EvaluationContext& ctx);
+ClaimsDocument evaluate_claims(const Reference& ref, const EvaluationContext& ctx);
 
 }  // namespace rlrepro::replicate

@@ -5,10 +5,10 @@
 // left out; a sample that appears in several rows is kept once.
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "replicate/claims_document.hpp"
 
 namespace rlrepro::replicate {
 
-std::vector<std::vector<double>> samples_in_claims(const nlohmann::json& claims, size_t min_size = 5);
+std::vector<std::vector<double>> samples_in_claims(const ClaimsDocument& claims, size_t min_size = 5);
 
 }  // namespace rlrepro::replicate

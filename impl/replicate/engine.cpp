@@ -159,7 +159,7 @@ namespace {
 struct Evaluation {
   GridPlan plan;
   RunIndex index;
-  json claims;
+  ClaimsDocument claims;
 };
 
 Evaluation evaluate_plan(const Reference& ref, const std::string& budget, const fs::path& runs_root,
@@ -180,13 +180,11 @@ Evaluation evaluate_plan(const Reference& ref, const std::string& budget, const 
 
 // Sequential budgets: the pairs the next stage runs, when the last evaluation ran every interim
 // its stages allow and is not done; nullopt otherwise (done, or waiting for runs of a stage).
-std::optional<PairSet> next_stage_pairs(const json& claims, size_t stages_planned) {
-  if (!claims.contains("sequential")) return std::nullopt;
-  const json& q = claims["sequential"];
-  if (q.value("done", true) || q.value("interims_run", 0) < static_cast<int>(stages_planned)) return std::nullopt;
-  PairSet pairs;
-  for (const auto& p : q.value("open_pairs", json::array())) pairs.insert({p.at(0).get<std::string>(), p.at(1).get<std::string>()});
-  return pairs;
+std::optional<PairSet> next_stage_pairs(const ClaimsDocument& claims, size_t stages_planned) {
+  if (!claims.sequential) return std::nullopt;
+  const SequentialRecord& q = *claims.sequential;
+  if (q.done || q.interims_run < static_cast<int>(stages_planned)) return std::nullopt;
+  return PairSet(q.open_pairs.begin(), q.open_pairs.end());
 }
 
 // Replays a sequential budget's stages from the runs on disk: stage s + 1 is added while interim
@@ -283,17 +281,15 @@ namespace {
 std::string sequential_cost_lines(const Reference& ref, const std::string& budget, const Evaluation& ev,
                                   const CostModel& cost, int jobs) {
   const Budget& b = ref.budget(budget);
-  if (!b.sequential || !ev.claims.contains("sequential")) return "";
-  const json& q = ev.claims["sequential"];
+  if (!b.sequential || !ev.claims.sequential) return "";
+  const SequentialRecord& q = *ev.claims.sequential;
   const SequentialDesign& d = *b.sequential;
   std::ostringstream out;
   out << "  sequential: stages of " << d.n << " seeds per group, at most " << d.K << " (" << d.spending
-      << " spending, AdaStop over " << q.value("comparisons", 0) << " comparisons at alpha "
-      << q.value("alpha_comparisons", 0.0) << "; the other " << q.value("other_rows", 0) << " rows at alpha "
-      << q.value("alpha_other_rows", 0.0) << ")\n";
-  out << "  sequential: " << q.value("interims_run", 0) << " interims run"
-      << (q.value("done", false) ? ", every comparison decided" : "") << "\n";
-  if (q.value("done", false)) return out.str();
+      << " spending, AdaStop over " << q.comparisons << " comparisons at alpha " << q.alpha_comparisons
+      << "; the other " << q.other_rows << " rows at alpha " << q.alpha_other_rows << ")\n";
+  out << "  sequential: " << q.interims_run << " interims run" << (q.done ? ", every comparison decided" : "") << "\n";
+  if (q.done) return out.str();
   // Cost of one run of each open pair (its stage-0 spec stands for every stage); pairs whose specs
   // are equal (groups sharing runs) are counted once.
   std::map<std::pair<std::string, std::string>, const PlannedRun*> stage0;
@@ -303,14 +299,12 @@ std::string sequential_cost_lines(const Reference& ref, const std::string& budge
     planned = std::max(planned, r.stage + 1);
   }
   std::map<std::pair<std::string, std::string>, int> expected;
-  for (const auto& e : q.value("expected_last_stage", json::array()))
-    expected[{e.at(0).get<std::string>(), e.at(1).get<std::string>()}] = e.at(2).get<int>();
-  const bool has_data = q.value("interims_run", 0) > 0;
+  for (const auto& e : q.expected_last_stage) expected[{e.group, e.env}] = e.stage;
+  const bool has_data = q.interims_run > 0;
   std::map<std::string, int> last_stage_of_spec;  // stage-0 hash -> the last stage it is expected to run
   std::map<std::string, double> cost_of_spec;
   std::set<std::string> open_specs;
-  for (const auto& p : q.value("open_pairs", json::array())) {
-    const std::pair<std::string, std::string> key{p.at(0).get<std::string>(), p.at(1).get<std::string>()};
+  for (const auto& key : q.open_pairs) {
     const auto it = stage0.find(key);
     if (it == stage0.end()) continue;
     const std::string& h = it->second->hash;
@@ -420,12 +414,11 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* e
     if (!budget.sequential) break;
     const Evaluation ev = evaluate_plan(ref, opt.budget, paths.runs, registry, CheckRunner{}, later);
     const auto next = next_stage_pairs(ev.claims, later.size() + 1);
-    const json& q = ev.claims["sequential"];
-    out << "[replicate] interim " << q.value("interims_run", 0) << " of " << budget.sequential->K << ": "
-        << ev.claims.value("rows_decided", 0) << " of " << ev.claims.value("rows_tested", 0) << " tested rows decided";
+    const SequentialRecord& q = *ev.claims.sequential;
+    out << "[replicate] interim " << q.interims_run << " of " << budget.sequential->K << ": " << ev.claims.rows_decided
+        << " of " << ev.claims.rows_tested << " tested rows decided";
     if (!next) {
-      out << (q.value("done", false) ? "; every comparison decided" : "; " + q.value("waiting", std::string("stopped")))
-          << "\n";
+      out << (q.done ? "; every comparison decided" : "; " + q.waiting) << "\n";
       break;
     }
     out << "; " << next->size() << " (group, env) pairs run stage " << later.size() + 2 << "\n" << std::flush;
@@ -459,17 +452,17 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& opt, Executor* e
   return 0;
 }
 
-json analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget, const CheckRunner& checks,
+ClaimsDocument analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget, const CheckRunner& checks,
              std::ostream& out) {
   return analyze(paths, load_paper(paths, paper), budget, checks, out);
 }
 
-json analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget, const CheckRunner& checks,
+ClaimsDocument analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget, const CheckRunner& checks,
              std::ostream& out) {
   const std::string& paper = ref.id;
   const Evaluation ev = evaluate_existing_stages(ref, budget, paths.runs, live_registry(), checks);
   const RunIndex& index = ev.index;
-  const json& claims = ev.claims;
+  const ClaimsDocument& claims = ev.claims;
 
   // Per-seed curves for the figures, so the results folder is all the plotting script needs.
   json curves = json::array();
@@ -496,20 +489,26 @@ json analyze(const EnginePaths& paths, const Reference& ref, const std::string& 
   }
   const fs::path dir = results_dir(paths, paper, budget);
   fs::create_directories(dir);
-  write_file_atomic(dir / "claims.json", claims.dump(2) + "\n");
+  write_file_atomic(dir / "claims.json", to_json(claims).dump(2) + "\n");
   write_file_atomic(dir / "runs.json", index.to_json().dump(2) + "\n");
   write_file_atomic(dir / "curves.json", curves.dump() + "\n");
   out << "[analyze] " << paper << " at " << budget << ": empirical";
-  for (const auto& [k, v] : claims["summary"]["empirical"].items()) out << " " << v.get<int>() << " " << k << ";";
+  // The counts by verdict text, in the text's order (as the file lists them).
+  auto counts = [&](const std::map<Verdict, int>& by_verdict) {
+    std::map<std::string, int> by_text;
+    for (const auto& [v, n] : by_verdict) by_text[verdict_text(v)] = n;
+    for (const auto& [k, n] : by_text) out << " " << n << " " << k << ";";
+  };
+  counts(claims.empirical);
   out << " checks";
-  for (const auto& [k, v] : claims["summary"]["checks"].items()) out << " " << v.get<int>() << " " << k << ";";
-  out << " " << claims.value("rows_decided", 0) << " of " << claims.value("rows_tested", 0) << " tested rows decided -> "
+  counts(claims.checks);
+  out << " " << claims.rows_decided << " of " << claims.rows_tested << " tested rows decided -> "
       << (dir / "claims.json").string() << "\n";
-  if (claims.contains("sequential")) {
-    const json& q = claims["sequential"];
-    out << "[analyze] sequential: " << q.value("interims_run", 0) << " of " << q.value("K", 0) << " interims run, "
-        << (q.value("done", false) ? "every comparison decided" : cat(q["open_pairs"].size(), " (group, env) pairs still open"))
-        << (q.value("waiting", "").empty() ? "" : "; " + q.value("waiting", "")) << "\n";
+  if (claims.sequential) {
+    const SequentialRecord& q = *claims.sequential;
+    out << "[analyze] sequential: " << q.interims_run << " of " << q.K << " interims run, "
+        << (q.done ? "every comparison decided" : cat(q.open_pairs.size(), " (group, env) pairs still open"))
+        << (q.waiting.empty() ? "" : "; " + q.waiting) << "\n";
   }
   return claims;
 }
@@ -527,7 +526,7 @@ fs::path report(const EnginePaths& paths, const Reference& ref, const std::strin
     fail("no results for ", paper, " at budget ", budget, " (", (dir / "claims.json").string(),
          "); run `rlrepro analyze --paper ", paper, " --budget ", budget, "` first");
   ReportInputs in;
-  in.claims = json::parse(read_file(dir / "claims.json"));
+  in.claims = load_claims_document(dir / "claims.json");
   in.runs = read_json_or_null(dir / "runs.json");
   in.execution = read_json_or_null(dir / "execution.json");
   // Re-analysed from a run archive (run_archive.hpp): the replicate's record travels with the runs.
@@ -544,7 +543,7 @@ fs::path report(const EnginePaths& paths, const Reference& ref, const std::strin
     for (const std::string& b : budgets) {
       const fs::path f = results_dir(paths, "baselines", b) / "claims.json";
       if (fs::exists(f)) {
-        in.fidelity = json::parse(read_file(f));
+        in.fidelity = load_claims_document(f);
         in.fidelity_source = cat("results/baselines/", b, "/claims.json");
         break;
       }
@@ -606,19 +605,20 @@ fs::path report(const EnginePaths& paths, const Reference& ref, const std::strin
       if (!fs::exists(bdir.path() / "claims.json")) continue;
       try {
         IndexEntry e;
-        e.claims = json::parse(read_file(bdir.path() / "claims.json"));
+        e.claims = load_claims_document(bdir.path() / "claims.json");
         e.report_link = fs::relative(report_file(paths, pdir.path().filename().string(), bdir.path().filename().string()),
                                      paths.reports)
                             .string();
         entries.push_back(std::move(e));
-      } catch (const std::exception&) {
+      } catch (const std::exception& e) {
+        // A results file this build cannot read (another version's) stays out of the index, said aloud.
+        out << "[report] index: leaving out " << e.what() << "\n";
         continue;
       }
     }
   }
   std::sort(entries.begin(), entries.end(), [](const IndexEntry& a, const IndexEntry& b) {
-    return std::make_pair(a.claims.value("paper", ""), a.claims.value("budget", "")) <
-           std::make_pair(b.claims.value("paper", ""), b.claims.value("budget", ""));
+    return std::make_pair(a.claims.paper, a.claims.budget) < std::make_pair(b.claims.paper, b.claims.budget);
   });
   write_file_atomic(paths.reports / "README.md", render_index(entries));
   return md;

@@ -60,9 +60,9 @@ int replicate(const EnginePaths& paths, const ReplicateOptions& options, Executo
 
 // Writes claims.json, runs.json and curves.json; returns claims.json's document. The overloads
 // with a Reference take the paper already loaded (replicate loads it once for all three steps).
-nlohmann::json analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget,
+ClaimsDocument analyze(const EnginePaths& paths, const std::string& paper, const std::string& budget,
                        const CheckRunner& checks, std::ostream& out);
-nlohmann::json analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget,
+ClaimsDocument analyze(const EnginePaths& paths, const Reference& ref, const std::string& budget,
                        const CheckRunner& checks, std::ostream& out);
 
 // Writes the report (and figures when asked and /usr/bin/python3 can draw them) and the index.

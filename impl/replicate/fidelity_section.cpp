@@ -9,9 +9,8 @@
 
 namespace rlrepro::replicate {
 
-using json = nlohmann::json;
-
-std::string fidelity_section(const Reference& paper, const json& baselines, const std::string& source) {
+std::string fidelity_section(const Reference& paper, const std::optional<ClaimsDocument>& baselines,
+                             const std::string& source) {
   std::ostringstream md;
   md << "\n## Baseline fidelity\n\n";
   if (paper.id == "baselines") return "";
@@ -20,21 +19,19 @@ std::string fidelity_section(const Reference& paper, const json& baselines, cons
     std::string claim, env, window, verdict, reason;
   };
   std::map<std::string, std::vector<Row>> by_algo;
-  if (baselines.is_object())
-    for (const auto& c : baselines.value("claims", json::array())) {
-      if (c.value("metric", "") != "window_return") continue;
-      const json w = c.value("window", json::array());
-      const std::string window = w.size() == 2 ? cat(w[0].get<int64_t>() / 1000, "k-", w[1].get<int64_t>() / 1000, "k") : "?";
-      for (const auto& r : c.value("rows", json::array()))
-        by_algo[r.value("/first/algo"_json_pointer, std::string())].push_back(
-            {c.value("id", ""), r.value("env", ""), window, r.value("verdict", ""), r.value("reason", "")});
+  if (baselines)
+    for (const auto& c : baselines->claims) {
+      if (c.metric != "window_return") continue;
+      const std::string window = c.window ? cat(c.window->first / 1000, "k-", c.window->second / 1000, "k") : "?";
+      for (const auto& r : c.rows)
+        by_algo[r.first ? r.first->algo : std::string()].push_back({c.id, r.env, window, verdict_text(r.verdict), r.reason});
     }
-  if (!baselines.is_object()) {
+  if (!baselines) {
     md << "Not checked here: " << source << ". `make replicate PAPER=baselines` runs the fidelity target "
        << "(reference/baselines.toml).\n";
     return md.str();
   }
-  md << "From `" << source << "` (budget " << baselines.value("budget", "?")
+  md << "From `" << source << "` (budget " << baselines->budget
      << "): our implementation of each algorithm, run with a published source's own protocol, against that "
         "source's learning curve (reference/baselines.toml). It checks the implementation, not this paper's "
         "settings of the group.\n\n";

@@ -5,14 +5,15 @@
 // SAC" sees whether our SAC learns like the implementations the field trusts.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include <optional>
 
+#include "replicate/claims_document.hpp"
 #include "replicate/reference.hpp"
 
 namespace rlrepro::replicate {
 
 // `baselines` is the baselines target's claims.json (null when there is none); `source` says which
 // results file it is (or where none was found).
-std::string fidelity_section(const Reference& paper, const nlohmann::json& baselines, const std::string& source);
+std::string fidelity_section(const Reference& paper, const std::optional<ClaimsDocument>& baselines, const std::string& source);
 
 }  // namespace rlrepro::replicate

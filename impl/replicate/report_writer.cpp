@@ -31,9 +31,10 @@ std::string num(double v) {
   return buf;
 }
 
-std::string pval(const json& p) {
-  if (!p.is_number()) return "n/a";
-  const double v = p.get<double>();
+// A p-value, or "n/a" when there is none (absent, or null in the file).
+std::string pval(const std::optional<double>& p) {
+  if (!p || std::isnan(*p)) return "n/a";
+  const double v = *p;
   char buf[32];
   if (v < 1e-4) std::snprintf(buf, sizeof buf, "%.1e", v);
   else std::snprintf(buf, sizeof buf, "%.4f", v);
@@ -61,45 +62,44 @@ std::string test_name(const std::string& t) {
   return t;
 }
 
-// A verdict as the report shows it: the decided ones in bold. Unknown texts (an older
-// claims.json) are shown as they are.
-std::string verdict_cell(const std::string& v) {
-  const auto parsed = parse_verdict(v);
-  return parsed && is_decided(*parsed) ? "**" + v + "**" : v;
+// A verdict as the report shows it: the decided ones in bold.
+std::string verdict_cell(Verdict v) {
+  const std::string text = verdict_text(v);
+  return is_decided(v) ? "**" + text + "**" : text;
 }
 
-bool is_check_claim(const json& claim) { return claim.value("evidence", "") == "check" || claim.value("kind", "") == "analytic"; }
+bool is_check_claim(const ClaimResult& claim) {
+  return claim.evidence == Evidence::check || claim.kind == ClaimKind::analytic;
+}
 
-std::string measured_cell(const json& row) {
-  if (row.contains("stable")) {
-    std::string s = "range " + num(row.value("range_sensitive", kNaNd)) + " (";
+std::string measured_cell(const ClaimRow& row) {
+  if (row.stable) {
+    std::string s = "range " + num(row.range_sensitive.value_or(kNaNd)) + " (";
     bool first = true;
-    for (const auto& g : row["sensitive"]) {
+    for (const auto& g : row.sensitive.value_or(std::vector<Measurement>{})) {
       s += (first ? "" : "; ") + format_measurement(g);
       first = false;
     }
-    s += ") vs range " + num(row.value("range_stable", kNaNd)) + " (";
+    s += ") vs range " + num(row.range_stable.value_or(kNaNd)) + " (";
     first = true;
-    for (const auto& g : row["stable"]) {
+    for (const auto& g : *row.stable) {
       s += (first ? "" : "; ") + format_measurement(g);
       first = false;
     }
     return s + ")";
   }
-  if (row.contains("better"))
-    return format_measurement(row["better"]) + "; " + format_measurement(row["worse"]);
-  if (row.contains("first")) {
-    std::string s = cat(format_measurement(row["first"]), "; ", format_measurement(row["second"]));
-    if (row.contains("margin"))
-      s = row.value("test", "") == "noninferiority" ? cat(s, "; margin -", num(row["margin"].get<double>()), " (one-sided)")
-                                                    : cat(s, "; margin ±", num(row["margin"].get<double>()));
-    if (row.contains("effect") && row["effect"].contains("ci_1m2alpha"))
-      s = cat(s, "; difference ", num(row["effect"]["mean_difference"].get<double>()), ", 90% CI [",
-              num(row["effect"]["ci_1m2alpha"][0].get<double>()), ", ", num(row["effect"]["ci_1m2alpha"][1].get<double>()),
-              "]");
+  if (row.better && row.worse) return format_measurement(*row.better) + "; " + format_measurement(*row.worse);
+  if (row.first && row.second) {
+    std::string s = cat(format_measurement(*row.first), "; ", format_measurement(*row.second));
+    if (row.margin)
+      s = row.test == "noninferiority" ? cat(s, "; margin -", num(*row.margin), " (one-sided)")
+                                       : cat(s, "; margin ±", num(*row.margin));
+    if (row.effect && row.effect->ci_1m2alpha)
+      s = cat(s, "; difference ", num(row.effect->mean_difference.value_or(kNaNd)), ", 90% CI [",
+              num(row.effect->ci_1m2alpha->low), ", ", num(row.effect->ci_1m2alpha->high), "]");
     return s;
   }
-  if (row.contains("sample")) return format_measurement(row["sample"]);
+  if (row.sample) return format_measurement(*row.sample);
   return "—";
 }
 
@@ -112,112 +112,106 @@ std::string fmt_g(double v) {
 
 // Sequential budgets: the design, each interim's boundary, and how many comparison rows each
 // interim decided with how many seeds.
-std::string sequential_section(const json& c) {
-  const json& q = c["sequential"];
+std::string sequential_section(const ClaimsDocument& c) {
+  const SequentialRecord& q = *c.sequential;
   std::ostringstream md;
-  const int n = q.value("n", 0), K = q.value("K", 0);
+  const int n = q.n, K = q.K;
   md << "\n## Sequential design\n\n"
      << "Stages of " << n << " seeds per group, at most " << K << " (up to " << n * K << " seeds per group); after each "
      << "stage AdaStop (Mathieu et al. 2023; `impl/stats/adastop.hpp`) tests every comparison still open, and the next "
-     << "stage runs new seeds only for the (group, env) pairs of the comparisons still open. " << q.value("comparisons", 0)
-     << " distinct comparisons form one family at alpha " << fmt_g(q.value("alpha_comparisons", 0.0)) << " ("
-     << q.value("spending", "") << " spending over the interims, " << q.value("permutations", 0)
-     << " permutations when they are not enumerated, seed " << q.value("seed", 0)
+     << "stage runs new seeds only for the (group, env) pairs of the comparisons still open. " << q.comparisons
+     << " distinct comparisons form one family at alpha " << fmt_g(q.alpha_comparisons) << " ("
+     << q.spending << " spending over the interims, " << q.permutations
+     << " permutations when they are not enumerated, seed " << q.seed
      << "); at each interim each comparison's statistic is divided by the standard deviation of all its scores so far "
         "(both groups pooled), so the boundary is in those units.\n\n";
   std::map<int, int> decided_at, rows_at;
   int open = 0;
-  for (const auto& cl : c["claims"])
-    for (const auto& r : cl.value("rows", json::array())) {
-      if (!r.contains("adastop")) continue;
-      const json& a = r["adastop"];
-      if (a.value("decision", "") == "continue") ++open;
-      else ++rows_at[a.value("interim", 0)], decided_at[a.value("interim", 0)] += a.value("decision", "") != "equal";
+  for (const auto& cl : c.claims)
+    for (const auto& r : cl.rows) {
+      if (!r.adastop) continue;
+      const AdaStopRecord& a = *r.adastop;
+      if (a.decision == "continue") ++open;
+      else ++rows_at[a.interim], decided_at[a.interim] += a.decision != "equal";
     }
   md << "| interim | seeds per group | boundary | comparison rows settled here | of them decided (larger or smaller) |\n"
         "|---|---|---|---|---|\n";
-  const auto& b = q.value("boundaries", json::array());
+  const auto& b = q.boundaries;
   for (size_t k = 0; k < b.size(); ++k) {
     const int i = static_cast<int>(k) + 1;
-    md << "| " << i << " | " << i * n << " | " << (b[k].is_number() ? fmt_g(b[k].get<double>()) : std::string("none"))
+    md << "| " << i << " | " << i * n << " | " << (std::isfinite(b[k]) ? fmt_g(b[k]) : std::string("none"))
        << " | " << rows_at[i] << " | " << decided_at[i] << " |\n";
   }
-  md << "\n" << q.value("interims_run", 0) << " of " << K << " interims run"
-     << (q.value("done", false) ? "; every comparison is settled." : cat("; ", open, " comparison rows still open."));
-  if (!q.value("waiting", "").empty()) md << " " << q.value("waiting", "") << ".";
+  md << "\n" << q.interims_run << " of " << K << " interims run"
+     << (q.done ? "; every comparison is settled." : cat("; ", open, " comparison rows still open."));
+  if (!q.waiting.empty()) md << " " << q.waiting << ".";
   md << " \"Equal\" (no difference found by the last interim) settles a row without deciding it.\n";
   return md.str();
 }
 
 // The test and both directions' p-values: claimed direction and opposite, each Holm-adjusted
 // (raw in brackets), and the family size. Rows of claims not tested at this budget show none.
-std::string test_cell(const json& row, bool decidable) {
-  if (row.contains("adastop")) {
+std::string test_cell(const ClaimRow& row, bool decidable) {
+  if (row.adastop) {
     // Sequential budgets: the comparison's AdaStop decision, the interim and the seeds it used.
-    const json& a = row["adastop"];
-    return cat("AdaStop: ", a.value("decision", "?"), " at interim ", a.value("interim", 0), " of ", a.value("of", 0), " (",
-               a.value("seeds_per_group", 0), " seeds per group); statistic ", fmt_g(a.value("statistic", 0.0)),
-               ", boundary ", a["boundary"].is_number() ? fmt_g(a["boundary"].get<double>()) : std::string("none"));
+    const AdaStopRecord& a = *row.adastop;
+    return cat("AdaStop: ", a.decision, " at interim ", a.interim, " of ", a.of, " (", a.seeds_per_group,
+               " seeds per group); statistic ", fmt_g(a.statistic), ", boundary ",
+               std::isfinite(a.boundary) ? fmt_g(a.boundary) : std::string("none"));
   }
-  std::string out = test_name(row.value("test", ""));
+  std::string out = test_name(row.test);
   if (!decidable) return out + " (not tested at this budget)";
-  const bool claimed = row.value("p", json()).is_number(), opposite = row.value("p_opposite", json()).is_number();
-  if (claimed)
-    out += cat("; claimed: Holm p = ", pval(row.value("p_adjusted", json())), " (raw ", pval(row["p"]), ")");
-  if (opposite)
-    out += cat("; opposite: Holm p = ", pval(row.value("p_opposite_adjusted", json())), " (raw ", pval(row["p_opposite"]),
-               ")");
-  if ((claimed || opposite) && row.contains("family_size")) out += cat("; family ", row["family_size"].get<int>());
+  const bool claimed = row.p && !std::isnan(*row.p), opposite = row.p_opposite && !std::isnan(*row.p_opposite);
+  if (claimed) out += cat("; claimed: Holm p = ", pval(row.p_adjusted), " (raw ", pval(row.p), ")");
+  if (opposite) out += cat("; opposite: Holm p = ", pval(row.p_opposite_adjusted), " (raw ", pval(row.p_opposite), ")");
+  if ((claimed || opposite) && row.family_size) out += cat("; family ", *row.family_size);
   return out;
 }
 
-std::string says_cell(const json& claim, const json& row, bool first) {
+std::string says_cell(const ClaimResult& claim, const ClaimRow& row, bool first) {
   // Built with cat(): GCC 12 warns falsely (-Wrestrict) on chains of std::string operator+.
-  std::string s = row.value("label", "");
-  if (claim.contains("metric")) s = cat(s, " (", claim["metric"].get<std::string>(), ")");
-  if (first) s = cat("\"", claim.value("says", ""), "\" (", claim.value("where", ""), "): ", s);
+  std::string s = row.label;
+  if (!claim.metric.empty()) s = cat(s, " (", claim.metric, ")");
+  if (first) s = cat("\"", claim.says, "\" (", claim.where, "): ", s);
   return s;
 }
 
-std::string short_commit(const json& commit) {
-  if (!commit.is_string()) return "unknown";
-  const std::string c = commit.get<std::string>();
-  return c.substr(0, std::min<size_t>(c.size(), 12));
+// A commit in 12 characters; "unknown" when none was recorded (empty).
+std::string short_commit(const std::string& commit) {
+  if (commit.empty()) return "unknown";
+  return commit.substr(0, std::min<size_t>(commit.size(), 12));
 }
 
-std::string build_text(const json& commit, bool dirty) {
+std::string build_text(const std::string& commit, bool dirty) {
   return cat("`", short_commit(commit), "`", dirty ? " (dirty: uncommitted changes)" : "");
 }
 
 // Which code made the runs, analysed them and wrote this page. A run's hash leaves the code version
 // out (finished runs are reused across commits), so the page says when its numbers mix builds.
-std::string provenance_section(const json& claims, const ReportInputs& in) {
+std::string provenance_section(const ClaimsDocument& claims, const ReportInputs& in) {
   std::ostringstream md;
   md << "## Provenance\n\n";
-  const json p = claims.value("provenance", json());
-  const json analysis =
-      p.is_object() ? p.value("analysis", json::object()) : json{{"commit", claims.value("commit", "")}, {"dirty", claims.value("dirty", false)}};
-  const std::string analysed = analysis.value("commit", "");
+  const std::optional<Provenance>& p = claims.provenance;
+  const std::string analysed = p ? p->analysis_commit : claims.commit;
+  const bool analysis_dirty = p ? p->analysis_dirty : claims.dirty;
   std::vector<std::string> warnings;
   md << "| what | commit | runs |\n|---|---|---|\n";
   std::set<std::string> run_commits;
-  if (p.is_object()) {
-    for (const auto& b : p.value("run_builds", json::array())) {
+  if (p) {
+    for (const auto& b : p->run_builds) {
       // The runs the verdicts drew samples from; a group run only for the figures is counted in Runs below.
-      md << "| runs read by the verdicts | " << build_text(b["commit"], b.value("dirty", false)) << " | " << b.value("runs", 0) << " |\n";
-      if (b["commit"].is_string()) run_commits.insert(b["commit"].get<std::string>());
+      md << "| runs read by the verdicts | " << build_text(b.commit, b.dirty) << " | " << b.runs << " |\n";
+      if (!b.commit.empty()) run_commits.insert(b.commit);
     }
     // Published curves read into run folders (groups with `imported` files): no build of ours made them.
-    for (const auto& i : p.value("imported", json::array()))
-      md << "| published curves (read, never trained) | " << i.value("source", "") << " | " << i.value("runs", 0) << " |\n";
-    for (const auto& w : p.value("warnings", json::array())) warnings.push_back(w.get<std::string>());
+    for (const auto& i : p->imported) md << "| published curves (read, never trained) | " << i.source << " | " << i.runs << " |\n";
+    warnings = p->warnings;
   } else {
     warnings.push_back("claims.json has no provenance block (written by an older rlrepro); the runs' commits are unknown");
   }
-  md << "| analysis (`rlrepro analyze`) | " << build_text(analysis.value("commit", json()), analysis.value("dirty", false))
-     << " | |\n";
-  md << "| this report (`rlrepro report`) | " << build_text(json(in.report_commit), in.report_dirty) << " | |\n\n";
-  if (analysis.value("dirty", false)) warnings.push_back("the analysis ran on a build with uncommitted changes");
+  md << "| analysis (`rlrepro analyze`) | " << build_text(analysed, analysis_dirty) << " | |\n";
+  md << "| this report (`rlrepro report`) | " << build_text(in.report_commit, in.report_dirty) << " | |\n\n";
+  if (analysis_dirty) warnings.push_back("the analysis ran on a build with uncommitted changes");
   if (in.report_dirty) warnings.push_back("this report was written by a build with uncommitted changes");
   if (!analysed.empty() && in.report_commit != analysed)
     warnings.push_back("this report was written by another commit than the one that analysed the runs");
@@ -226,7 +220,7 @@ std::string provenance_section(const json& claims, const ReportInputs& in) {
     for (size_t i = 0; i < warnings.size(); ++i) md << (i ? "; " : "") << warnings[i];
     md << ". Run folders are keyed by their spec, not by the code version, so finished runs are reused "
           "across commits; to get numbers from one clean commit, delete `runs/"
-       << claims.value("paper", "") << "/` and rerun at that commit.\n\n";
+       << claims.paper << "/` and rerun at that commit.\n\n";
   } else if (run_commits.empty()) {
     md << "No run was read (nothing measured at this budget yet).\n\n";
   } else if (*run_commits.begin() != analysed) {
@@ -239,34 +233,32 @@ std::string provenance_section(const json& claims, const ReportInputs& in) {
 }
 
 // One index cell: the builds behind a results file's runs, with a warning mark when mixed or dirty.
-std::string runs_made_by(const json& claims) {
-  const json p = claims.value("provenance", json());
-  if (!p.is_object()) return "unknown";
+std::string runs_made_by(const ClaimsDocument& claims) {
+  if (!claims.provenance) return "unknown";
+  const Provenance& p = *claims.provenance;
   std::vector<std::string> builds;
-  for (const auto& b : p.value("run_builds", json::array()))
-    builds.push_back(cat("`", short_commit(b["commit"]), "`", b.value("dirty", false) ? " dirty" : "", " (",
-                         b.value("runs", 0), ")"));
+  for (const auto& b : p.run_builds)
+    builds.push_back(cat("`", short_commit(b.commit), "`", b.dirty ? " dirty" : "", " (", b.runs, ")"));
   if (builds.empty()) return "no runs";
-  return cat(p.value("single_clean_commit", false) ? "" : "**mixed or dirty:** ", join(builds, ", "));
+  return cat(p.single_clean_commit ? "" : "**mixed or dirty:** ", join(builds, ", "));
 }
 
 }  // namespace
 
-std::string format_measurement(const json& s) {
-  const std::string who = s.value("group", "");
-  const size_t n = s.value("n", size_t{0});
+std::string format_measurement(const Measurement& s) {
+  const std::string& who = s.group;
+  const size_t n = s.samples.size();
   std::string out = who.empty() ? "" : who + " ";
   if (n == 0) out += "no usable runs";
-  else if (s.contains("ci95") && s["ci95"].is_array()) {
-    const double lo = s["ci95"][0].get<double>(), hi = s["ci95"][1].get<double>();
-    out += num(s["mean"].get<double>()) + " ± " + num((hi - lo) / 2) + " (" + std::to_string(n) + ")";
+  else if (s.ci95) {
+    const double lo = s.ci95->low, hi = s.ci95->high;
+    out += num(s.mean.value_or(kNaNd)) + " ± " + num((hi - lo) / 2) + " (" + std::to_string(n) + ")";
   } else {
-    out += num(s["mean"].get<double>()) + " (" + std::to_string(n) + ")";
+    out += num(s.mean.value_or(kNaNd)) + " (" + std::to_string(n) + ")";
   }
   // Runs not made yet are not failures; say which is which.
   size_t not_run = 0, left_out = 0;
-  if (s.contains("excluded"))
-    for (const auto& e : s["excluded"]) (e.value("status", "") == "missing" ? not_run : left_out) += 1;
+  for (const auto& e : s.excluded) (e.status == "missing" ? not_run : left_out) += 1;
   if (left_out) out += ", " + std::to_string(left_out) + " run(s) left out";
   if (not_run) out += ", " + std::to_string(not_run) + " not run yet";
   return out;
@@ -276,16 +268,16 @@ namespace {
 
 // The title, the budget and where the report comes from.
 std::string header_section(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
-  const std::string budget = c.value("budget", "");
+  const ClaimsDocument& c = in.claims;
+  const std::string& budget = c.budget;
   std::ostringstream md;
   md << "# " << ref.title << "\n\n";
   md << "Replication report for `" << ref.id << "` at budget **" << budget << "**";
   const Budget* b = ref.has_budget(budget) ? &ref.budget(budget) : nullptr;
   if (b && !b->description.empty()) md << " (" << b->description << ")";
   md << ". Generated by `rlrepro report` from `results/" << ref.id << "/" << budget
-     << "/claims.json`, analysed at commit `" << c.value("commit", "?") << "`"
-     << (c.value("dirty", false) ? " (uncommitted changes)" : "") << ". Every number below was measured at this budget;"
+     << "/claims.json`, analysed at commit `" << c.commit << "`"
+     << (c.dirty ? " (uncommitted changes)" : "") << ". Every number below was measured at this budget;"
      << (ref.seed_file.empty() ? std::string(" this target has no paper: its claims hold our runs against the published curves of the groups below.")
                                : " the paper's text is `" + ref.seed_file + "`.")
      << "\n\n";
@@ -295,46 +287,44 @@ std::string header_section(const Reference& ref, const ReportInputs& in) {
 // Verdict counts and one line per claim: empirical claims (decided from runs) first, the implementation
 // checks apart.
 std::string verdicts_section(const ReportInputs& in) {
-  const json& c = in.claims;
+  const ClaimsDocument& c = in.claims;
   std::ostringstream md;
   const std::vector<Verdict> empirical_order = {Verdict::reproduced,   Verdict::not_reproduced, Verdict::leans_against,
                                                 Verdict::inconclusive, Verdict::not_at_budget,  Verdict::not_evaluated};
-  std::map<std::string, int> emp_counts, check_counts;
-  for (const auto& cl : c["claims"]) ++(is_check_claim(cl) ? check_counts : emp_counts)[cl.value("verdict", "")];
+  std::map<Verdict, int> emp_counts, check_counts;
+  for (const auto& cl : c.claims) ++(is_check_claim(cl) ? check_counts : emp_counts)[cl.verdict];
   md << "## Empirical verdicts\n\n";
   md << "| verdict | claims |\n|---|---|\n";
   for (Verdict v : empirical_order)
-    md << "| " << verdict_text(v) << " | " << (emp_counts.count(verdict_text(v)) ? emp_counts[verdict_text(v)] : 0) << " |\n";
-  if (c.contains("sequential")) {
-    md << "\n" << c.value("rows_decided", 0) << " of the " << c.value("rows_tested", 0)
-       << " tested rows are decided (reproduced or not reproduced). Family-wise alpha " << c.value("alpha", 0.05)
+    md << "| " << verdict_text(v) << " | " << (emp_counts.count(v) ? emp_counts[v] : 0) << " |\n";
+  if (c.sequential) {
+    md << "\n" << c.rows_decided << " of the " << c.rows_tested
+       << " tested rows are decided (reproduced or not reproduced). Family-wise alpha " << c.alpha
        << ", split by the numbers of rows (`reference/SCHEMA.md`, Sequential budgets): the comparison rows are decided by "
           "AdaStop at alpha "
-       << fmt_g(c["sequential"].value("alpha_comparisons", 0.0)) << " over all stages (Sequential design below), the "
-       << c["sequential"].value("other_rows", 0) << " other rows by their fixed-sample tests at alpha "
-       << fmt_g(c.value("alpha_other_rows", 0.0)) << ", Holm–Bonferroni over those with a p-value ("
-       << c.value("holm_family_size", 0) << "); the outcomes are defined in `reference/SCHEMA.md` (Verdicts).\n\n";
+       << fmt_g(c.sequential->alpha_comparisons) << " over all stages (Sequential design below), the "
+       << c.sequential->other_rows << " other rows by their fixed-sample tests at alpha "
+       << fmt_g(c.alpha_other_rows.value_or(0.0)) << ", Holm–Bonferroni over those with a p-value ("
+       << c.holm_family_size << "); the outcomes are defined in `reference/SCHEMA.md` (Verdicts).\n\n";
   } else {
-    md << "\n" << c.value("rows_decided", 0) << " of the " << c.value("rows_tested", 0)
-       << " tested comparisons are decided (reproduced or not reproduced). Family-wise alpha " << c.value("alpha", 0.05)
-       << ", Holm–Bonferroni over those " << c.value("holm_family_size", 0)
+    md << "\n" << c.rows_decided << " of the " << c.rows_tested
+       << " tested comparisons are decided (reproduced or not reproduced). Family-wise alpha " << c.alpha
+       << ", Holm–Bonferroni over those " << c.holm_family_size
        << " comparisons, once for the claimed directions and once for the opposite ones; the outcomes are defined in "
           "`reference/SCHEMA.md` (Verdicts).\n\n";
   }
   md << "| claim | where | verdict | why |\n|---|---|---|---|\n";
-  for (const auto& cl : c["claims"])
+  for (const auto& cl : c.claims)
     if (!is_check_claim(cl))
-      md << "| " << cl.value("id", "") << " | " << cell(cl.value("where", "")) << " | "
-         << verdict_cell(cl.value("verdict", "")) << " | " << cell(cl.value("reason", "")) << " |\n";
+      md << "| " << cl.id << " | " << cell(cl.where) << " | " << verdict_cell(cl.verdict) << " | " << cell(cl.reason) << " |\n";
   if (!check_counts.empty()) {
     md << "\n## Implementation checks\n\nAnalytic computations of the theory the paper builds on (checks/), with a "
           "closed-form or brute-force answer: they test our code against the mathematics, not the paper's "
           "experiments, and are not counted as reproduced claims.\n\n";
     md << "| claim | where | outcome | why |\n|---|---|---|---|\n";
-    for (const auto& cl : c["claims"])
+    for (const auto& cl : c.claims)
       if (is_check_claim(cl))
-        md << "| " << cl.value("id", "") << " | " << cell(cl.value("where", "")) << " | "
-           << verdict_cell(cl.value("verdict", "")) << " | " << cell(cl.value("reason", "")) << " |\n";
+        md << "| " << cl.id << " | " << cell(cl.where) << " | " << verdict_cell(cl.verdict) << " | " << cell(cl.reason) << " |\n";
   }
   return md.str();
 }
@@ -342,38 +332,34 @@ std::string verdicts_section(const ReportInputs& in) {
 // Every row of every claim with the test that decided it, what it would take to decide the open rows,
 // and how each claim was read.
 std::string claims_section(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
+  const ClaimsDocument& c = in.claims;
   std::ostringstream md;
   md << "\n## Claims against measurements\n\n";
   md << "| claim | the paper says | we measured (mean ± 95% CI, n seeds) | test and p-values | verdict | why |\n"
         "|---|---|---|---|---|---|\n";
-  for (const auto& cl : c["claims"]) {
-    const bool decidable = cl.value("decidable", false);
-    const auto& rows = cl["rows"];
-    if (rows.empty()) {
-      if (cl.value("kind", "") == "analytic" && cl.contains("check_result")) {
-        const auto& r = cl["check_result"];
+  for (const auto& cl : c.claims) {
+    const bool decidable = cl.decidable;
+    if (cl.rows.empty()) {
+      if (cl.kind == ClaimKind::analytic && cl.check_result) {
         int pass = 0, total = 0;
-        for (const auto& p : r.value("parts", json::array())) {
+        for (const auto& p : cl.check_result->parts) {
           ++total;
-          pass += p.value("pass", false);
+          pass += p.pass;
         }
-        md << "| " << cl.value("id", "") << " | \"" << cell(cl.value("says", "")) << "\" (" << cell(cl.value("where", ""))
-           << ") | check `" << cl.value("check", "") << "`: " << pass << " of " << total << " parts pass | "
-           << test_name("check") << " | " << verdict_cell(cl.value("verdict", "")) << " | "
-           << cell(cl.value("reason", "")) << " |\n";
+        md << "| " << cl.id << " | \"" << cell(cl.says) << "\" (" << cell(cl.where) << ") | check `" << cl.check
+           << "`: " << pass << " of " << total << " parts pass | " << test_name("check") << " | "
+           << verdict_cell(cl.verdict) << " | " << cell(cl.reason) << " |\n";
       } else {
-        md << "| " << cl.value("id", "") << " | \"" << cell(cl.value("says", "")) << "\" (" << cell(cl.value("where", ""))
-           << ") | — | — | " << cell(cl.value("verdict", "")) << " | " << cell(cl.value("reason", "")) << " |\n";
+        md << "| " << cl.id << " | \"" << cell(cl.says) << "\" (" << cell(cl.where) << ") | — | — | "
+           << cell(verdict_text(cl.verdict)) << " | " << cell(cl.reason) << " |\n";
       }
       continue;
     }
     bool first = true;
-    for (const auto& row : rows) {
-      md << "| " << cl.value("id", "") << ", " << row.value("env", "") << " | " << cell(says_cell(cl, row, first)) << " | "
-         << cell(measured_cell(row)) << " | " << cell(test_cell(row, decidable)) << " | "
-         << verdict_cell(row.value("verdict", "")) << " | " << cell(decidable ? row.value("reason", "") : std::string())
-         << " |\n";
+    for (const auto& row : cl.rows) {
+      md << "| " << cl.id << ", " << row.env << " | " << cell(says_cell(cl, row, first)) << " | "
+         << cell(measured_cell(row)) << " | " << cell(test_cell(row, decidable)) << " | " << verdict_cell(row.verdict)
+         << " | " << cell(decidable ? row.reason : std::string()) << " |\n";
       first = false;
     }
   }
@@ -381,28 +367,26 @@ std::string claims_section(const Reference& ref, const ReportInputs& in) {
   // (leans against).
   for (const Verdict open : {Verdict::leans_against, Verdict::inconclusive}) {
     std::vector<std::string> notes;
-    for (const auto& cl : c["claims"])
-      if (cl.value("decidable", false))
-        for (const auto& row : cl["rows"])
-          if (row.value("verdict", "") == verdict_text(open))
-            notes.push_back(cl.value("id", "") + ", " + row.value("env", "") + ", " + row.value("label", "") + ": " +
-                            row.value("reason", ""));
+    for (const auto& cl : c.claims)
+      if (cl.decidable)
+        for (const auto& row : cl.rows)
+          if (row.verdict == open) notes.push_back(cat(cl.id, ", ", row.env, ", ", row.label, ": ", row.reason));
     if (notes.empty()) continue;
     md << "\n" << (open == Verdict::leans_against
                        ? "Rows that lean against the claim (the observed effect is on the opposite side, not significant; "
                          "seeds per group that would decide the opposite direction at "
                        : "Inconclusive rows (the observed effect is on the claimed side, not significant; seeds per group "
                          "for ")
-       << c.value("target_power", 0.8) << " power at the strictest Holm level):\n\n";
+       << c.target_power << " power at the strictest Holm level):\n\n";
     for (const auto& n : notes) md << "- " << n << "\n";
   }
   // A verdict means only as much as the reading of the claim it tests, so the reading is shown.
   bool any_reading = false;
-  for (const auto& cl : c["claims"])
-    if (cl.contains("note")) {
+  for (const auto& cl : c.claims)
+    if (!cl.note.empty()) {
       if (!any_reading) md << "\nHow each claim was made precise (`note` in `reference/" << ref.id << ".toml`):\n\n";
       any_reading = true;
-      md << "- " << cl.value("id", "") << ": " << cl.value("note", "") << "\n";
+      md << "- " << cl.id << ": " << cl.note << "\n";
     }
   return md.str();
 }
@@ -418,20 +402,20 @@ std::string figures_section(const ReportInputs& in) {
 
 // Each analytic check part beside its closed-form or brute-force answer.
 std::string checks_section(const ReportInputs& in) {
-  const json& c = in.claims;
+  const ClaimsDocument& c = in.claims;
   std::ostringstream md;
   bool any_check = false;
-  for (const auto& cl : c["claims"]) any_check |= cl.contains("check_result");
+  for (const auto& cl : c.claims) any_check |= cl.check_result.has_value();
   if (any_check) {
     md << "\n## Analytic checks\n\n| check | claim | part | expected | measured | tolerance | pass |\n"
           "|---|---|---|---|---|---|---|\n";
-    for (const auto& cl : c["claims"]) {
-      if (!cl.contains("check_result")) continue;
-      const auto& r = cl["check_result"];
-      for (const auto& p : r.value("parts", json::array()))
-        md << "| " << r.value("name", "") << " | " << cl.value("id", "") << " | " << cell(p.value("what", "")) << " | "
-           << cell(p.value("expected", json()).dump()) << " | " << cell(p.value("measured", json()).dump()) << " | "
-           << cell(p.value("tolerance", json()).dump()) << " | " << (p.value("pass", false) ? "yes" : "**no**") << " |\n";
+    for (const auto& cl : c.claims) {
+      if (!cl.check_result) continue;
+      const CheckRecord& r = *cl.check_result;
+      for (const auto& p : r.parts)
+        md << "| " << r.name << " | " << cl.id << " | " << cell(p.what) << " | " << cell(p.expected.dump()) << " | "
+           << cell(p.measured.dump()) << " | " << cell(json(p.tolerance).dump()) << " | " << (p.pass ? "yes" : "**no**")
+           << " |\n";
     }
   }
   return md.str();
@@ -494,8 +478,7 @@ std::string runs_section(const ReportInputs& in) {
 
 // Each group's settings with their sources, the budget's overrides, and its grid.
 std::string settings_section(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
-  const std::string budget = c.value("budget", "");
+  const std::string& budget = in.claims.budget;
   const Budget* b = ref.has_budget(budget) ? &ref.budget(budget) : nullptr;
   std::ostringstream md;
   md << "\n## Algorithm settings\n\n| group | algorithm | setting | source |\n|---|---|---|---|\n";
@@ -545,23 +528,21 @@ std::string paper_numbers_section(const Reference& ref) {
 
 // Published numbers of the field beside our final returns of the matching group.
 std::string context_section(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
-  const std::string budget = c.value("budget", "");
+  const ClaimsDocument& c = in.claims;
+  const std::string& budget = c.budget;
   std::ostringstream md;
   if (!ref.context.empty()) {
     md << "\n## Context: published numbers of the field\n\n"
           "Protocols differ (steps, env versions, training vs evaluation return); ours is the final return "
-          "(mean of the last " << c.value("final_k", 5) << " evaluations) at budget " << budget << ".\n\n"
+          "(mean of the last " << c.final_k << " evaluations) at budget " << budget << ".\n\n"
           "| algo | env | source | protocol | theirs | ours |\n|---|---|---|---|---|---|\n";
     for (const auto& x : ref.context) {
       std::string ours = "not run at this budget";
-      for (const auto& cl : c["claims"])
-        for (const auto& row : cl["rows"])
-          for (const char* side : {"better", "worse", "sample", "first", "second"})
-            if (row.contains(side) && row[side].value("env", "") == x.env &&
-                (row[side].value("group", "") == x.algo || row[side].value("algo", "") == x.algo) &&
-                cl.value("metric", "") == "final_return")
-              ours = format_measurement(row[side]);
+      for (const auto& cl : c.claims)
+        for (const auto& row : cl.rows)
+          for (const Measurement* side : row.sides())
+            if (side->env == x.env && (side->group == x.algo || side->algo == x.algo) && cl.metric == "final_return")
+              ours = format_measurement(*side);
       md << "| " << x.algo << " | " << x.env << " | " << cell(x.source) << " | " << cell(x.protocol) << " | "
          << num(x.value) << (x.std ? " ± " + num(*x.std) : "") << " | " << cell(ours) << " |\n";
     }
@@ -586,12 +567,12 @@ std::string reproduce_section(const Reference& ref, const ReportInputs& in) {
 }  // namespace
 
 std::string render_report(const Reference& ref, const ReportInputs& in) {
-  const json& c = in.claims;
+  const ClaimsDocument& c = in.claims;
   std::ostringstream md;
   md << header_section(ref, in);
   md << provenance_section(c, in);
   md << verdicts_section(in);
-  if (c.contains("sequential")) md << sequential_section(c);
+  if (c.sequential) md << sequential_section(c);
   md << claims_section(ref, in);
   md << figures_section(in);
   md << checks_section(in);
@@ -617,17 +598,14 @@ std::string render_index(const std::vector<IndexEntry>& entries) {
         "tested rows decided | checks: pass | fail | commit | runs made by | report |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : entries) {
-    const json& c = e.claims;
-    const json summary = c.value("summary", json::object());
-    const json emp = summary.value("empirical", json::object()), chk = summary.value("checks", json::object());
-    const int not_evaluated = emp.value(verdict_text(Verdict::not_at_budget), 0) + emp.value(verdict_text(Verdict::not_evaluated), 0);
-    md << "| " << c.value("paper", "") << " | " << c.value("budget", "") << " | "
-       << emp.value(verdict_text(Verdict::reproduced), 0) << " | " << emp.value(verdict_text(Verdict::not_reproduced), 0)
-       << " | " << emp.value(verdict_text(Verdict::leans_against), 0) << " | "
-       << emp.value(verdict_text(Verdict::inconclusive), 0) << " | " << not_evaluated << " | "
-       << c.value("rows_decided", 0) << " of " << c.value("rows_tested", 0) << " | "
-       << chk.value(verdict_text(Verdict::check_passes), 0) << " | " << chk.value(verdict_text(Verdict::check_fails), 0)
-       << " | `" << c.value("commit", "") << "` | " << runs_made_by(c) << " | [" << e.report_link << "](" << e.report_link
+    const ClaimsDocument& c = e.claims;
+    auto emp = [&](Verdict v) { return c.empirical.count(v) ? c.empirical.at(v) : 0; };
+    auto chk = [&](Verdict v) { return c.checks.count(v) ? c.checks.at(v) : 0; };
+    const int not_evaluated = emp(Verdict::not_at_budget) + emp(Verdict::not_evaluated);
+    md << "| " << c.paper << " | " << c.budget << " | " << emp(Verdict::reproduced) << " | "
+       << emp(Verdict::not_reproduced) << " | " << emp(Verdict::leans_against) << " | " << emp(Verdict::inconclusive)
+       << " | " << not_evaluated << " | " << c.rows_decided << " of " << c.rows_tested << " | "
+       << chk(Verdict::check_passes) << " | " << chk(Verdict::check_fails) << " | `" << c.commit << "` | " << runs_made_by(c) << " | [" << e.report_link << "](" << e.report_link
        << ") |\n";
   }
   return md.str();

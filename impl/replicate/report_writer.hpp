@@ -1,13 +1,16 @@
 #pragma once
 // The Markdown report of one paper at one budget, made only from what analyze measured
-// (claims.json, runs.json) and from the reference file (settings, deviations, context numbers).
+// (claims.json as its types, replicate/claims_document.hpp; runs.json) and from the reference file
+// (settings, deviations, context numbers).
 // Pure text in, text out, so it is tested on synthetic results.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/build_info.hpp"
+#include "replicate/claims_document.hpp"
 #include "replicate/reference.hpp"
 
 namespace rlrepro::replicate {
@@ -18,14 +21,14 @@ struct ReportFigure {
 };
 
 struct ReportInputs {
-  nlohmann::json claims;     // claims.json
+  ClaimsDocument claims;     // claims.json
   nlohmann::json runs;       // runs.json
   nlohmann::json execution;  // execution.json of the last replicate (may be null)
   std::vector<ReportFigure> figures;
   std::string figures_note;  // why figures are missing, when they are
-  // The baselines target's claims.json for the "Baseline fidelity" section (null: none found), and
+  // The baselines target's claims.json for the "Baseline fidelity" section (empty: none found), and
   // which file it is or where none was found.
-  nlohmann::json fidelity;
+  std::optional<ClaimsDocument> fidelity;
   std::string fidelity_source;
   // Per budget of the file: a one-line cost estimate for the reproduce section.
   std::vector<std::pair<std::string, std::string>> budget_costs;
@@ -40,12 +43,12 @@ std::string render_report(const Reference& ref, const ReportInputs& in);
 // reports/README.md: one row per (paper, budget) results file given (claims.json documents), with a
 // link to its report.
 struct IndexEntry {
-  nlohmann::json claims;
+  ClaimsDocument claims;
   std::string report_link;  // relative to reports/
 };
 std::string render_index(const std::vector<IndexEntry>& entries);
 
 // "950.3 ± 31.2 (5)"; "950.3 (1)"; "no usable runs".
-std::string format_measurement(const nlohmann::json& sample);
+std::string format_measurement(const Measurement& sample);
 
 }  // namespace rlrepro::replicate

@@ -55,11 +55,19 @@ rp::GroupSample sample(const std::string& g, const std::string& env, const rp::M
   return s;
 }
 
+// The summary as claims.json's "aggregates" holds it.
+json summary_json(const rp::Reference& ref, int resamples, int profile_resamples) {
+  json out = json::array();
+  for (const auto& block : rp::aggregate_summary(ref, "short", sample, resamples, profile_resamples))
+    out.push_back(rp::to_json(block));
+  return out;
+}
+
 }  // namespace
 
 TEST(AggregateSummary, MatchesRliableDefinitionsOnAFixedExample) {
   const rp::Reference ref = rp::parse_reference(kPaper, "demo.toml", "demo");
-  const json out = rp::aggregate_summary(ref, "short", sample, 2000, 200);
+  const json out = summary_json(ref, 2000, 200);
   ASSERT_EQ(out.size(), 1u);
   const json& a = out[0];
   EXPECT_EQ(a["tasks"], (json{"T1", "T2"}));  // T3 has no random return: not a task of the summary
@@ -81,7 +89,7 @@ TEST(AggregateSummary, MatchesRliableDefinitionsOnAFixedExample) {
   // Profile of b at tau = 0.5 (index 10): runs strictly above 0.5: 0.8 (T1) and all four of T2 = 5 of 8.
   EXPECT_NEAR(a["per_group"][1]["profile"]["fraction"][10].get<double>(), 5.0 / 8, 1e-12);
   // Seeded: the same numbers twice.
-  EXPECT_EQ(rp::aggregate_summary(ref, "short", sample, 2000, 200).dump(), out.dump());
+  EXPECT_EQ(summary_json(ref, 2000, 200).dump(), out.dump());
 }
 
 TEST(AggregateSummary, NoNormalisationNoSummary) {

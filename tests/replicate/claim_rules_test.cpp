@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "tests/support/claims_file.hpp"
 #include "replicate/claim_evaluation.hpp"
 #include "replicate/reference.hpp"
 #include "tests/support/demo_reference.hpp"
@@ -62,7 +63,7 @@ json evaluate(const std::string& claims, const Data& data) {
     for (size_t i = 0; i < s.values.size(); ++i) s.seeds.push_back(i);
     return s;
   };
-  return rp::evaluate_claims(ref, ctx);
+  return rlrepro::testing::as_claims_file(rp::evaluate_claims(ref, ctx));
 }
 
 const std::vector<double> kHi = {100, 104, 98, 102, 101}, kLo = {50, 55, 48, 52, 51};

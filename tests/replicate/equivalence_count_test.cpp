@@ -11,6 +11,7 @@
 #include <boost/math/distributions/students_t.hpp>
 
 #include "core/error.hpp"
+#include "tests/support/claims_file.hpp"
 #include "replicate/claim_evaluation.hpp"
 #include "replicate/reference.hpp"
 #include "tests/support/demo_reference.hpp"
@@ -63,7 +64,7 @@ json evaluate(const std::string& claims, const Data& data,
     if (const auto o = origins.find({g, env}); o != origins.end()) s.origins = o->second;
     return s;
   };
-  return rp::evaluate_claims(reference(claims), ctx);
+  return rlrepro::testing::as_claims_file(rp::evaluate_claims(reference(claims), ctx));
 }
 
 const json& claim_of(const json& result, const std::string& id) {

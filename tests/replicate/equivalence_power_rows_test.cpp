@@ -9,6 +9,7 @@
 #include <map>
 #include <numeric>
 
+#include "tests/support/claims_file.hpp"
 #include "replicate/claim_evaluation.hpp"
 #include "replicate/reference.hpp"
 #include "replicate/report_writer.hpp"
@@ -55,7 +56,7 @@ json evaluate(const rp::Reference& ref, const Data& data) {
     for (size_t i = 0; i < s.values.size(); ++i) s.seeds.push_back(i);
     return s;
   };
-  return rp::evaluate_claims(ref, ctx);
+  return rlrepro::testing::as_claims_file(rp::evaluate_claims(ref, ctx));
 }
 
 double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
@@ -94,7 +95,7 @@ TEST(EquivalencePowerRows, InconclusiveTostRowCarriesPowerAndSeedsNeeded) {
 
   // The report's list of inconclusive rows shows it.
   rp::ReportInputs in;
-  in.claims = r;
+  in.claims = rp::read_claims_document(r);
   const std::string md = rp::render_report(ref, in);
   EXPECT_NE(md.find("about " + std::to_string(need.seeds) + " seeds per group"), std::string::npos);
 }

@@ -132,7 +132,7 @@ TEST(Executor, PoolRunsSideBySideAndIsolatesCrashes) {
   const rp::GroupSample s = rp::samples_from_runs(index)("g", "Pendulum-v1", m);
   EXPECT_EQ(s.values, (std::vector<double>{0.0, 1.0}));  // the last evaluation of seeds 0 and 1
   ASSERT_EQ(s.excluded.size(), 1u);
-  EXPECT_EQ(s.excluded[0]["status"], "crashed");
+  EXPECT_EQ(s.excluded[0].status, "crashed");
   fs::remove_all(root);
 }
 

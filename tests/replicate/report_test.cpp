@@ -70,25 +70,31 @@ json synthetic_claims() {
               {"reason", "SAC significantly higher than TD3 on Hopper-v4 in final return, Holm p = 0.0024 of 1"}};
   json c1 = {{"id", "sac-beats-td3"}, {"says", "SAC beats TD3 on Hopper."}, {"where", "Fig. 2"}, {"kind", "compare"},
              {"metric", "final_return"}, {"verdict", "reproduced"}, {"reason", "1 of 1 rows reproduced"},
-             {"decidable", true}, {"rows", json::array({row})}, {"note", "'beats' read as a higher final return"}};
+             {"decidable", true}, {"rows", json::array({row})}, {"note", "'beats' read as a higher final return"},
+             {"budgets", {"short"}}, {"groups", {"sac", "td3"}}, {"evidence", "empirical"}};
   json c2 = {{"id", "torcs"}, {"says", "Wins on Torcs."}, {"where", "Fig. 3"}, {"kind", "compare"},
              {"verdict", "not evaluated"}, {"reason", "no simulator"}, {"decidable", false},
-             {"rows", json::array()}};
+             {"rows", json::array()}, {"budgets", json::array()}, {"groups", json::array()}, {"evidence", "empirical"}};
   json c3 = {{"id", "gae-check"}, {"says", "GAE sums the discounted TD errors."}, {"where", "Sec. 2"},
              {"kind", "analytic"}, {"evidence", "check"}, {"verdict", "check passes"},
-             {"reason", "check gae passes (3 of 3 parts)"}, {"decidable", false}, {"rows", json::array()}};
-  return {{"paper", "demo"}, {"budget", "short"}, {"commit", "abc123"}, {"dirty", false}, {"alpha", 0.05},
+             {"reason", "check gae passes (3 of 3 parts)"}, {"decidable", false}, {"rows", json::array()},
+             {"budgets", json::array()}, {"groups", json::array()}, {"check", "gae"}};
+  return {{"paper", "demo"}, {"title", "The Demo Paper"}, {"budget", "short"}, {"commit", "abc123"}, {"dirty", false},
+          {"alpha", 0.05}, {"target_power", 0.8},
           {"holm_family_size", 1}, {"rows_tested", 1}, {"rows_decided", 1}, {"final_k", 5},
           {"summary", {{"empirical", {{"reproduced", 1}, {"not evaluated", 1}}}, {"checks", {{"check passes", 1}}}}},
           {"claims", json::array({c1, c2, c3})}};
 }
+
+// The file as the report reads it.
+rp::ClaimsDocument doc(const json& j) { return rp::read_claims_document(j); }
 
 }  // namespace
 
 TEST(ReportWriter, ClaimTableHoldsTheMeasuredRows) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
+  in.claims = doc(synthetic_claims());
   in.runs = {{"runs", json::array({{{"group", "td3"}, {"env", "Hopper-v4"}, {"seed", 2}, {"status", "diverged"},
                                     {"message", "step 50: NaN"}, {"wall_s", 36.0}}})},
              {"missing_algos", json::array()}};
@@ -132,8 +138,9 @@ TEST(ReportWriter, ClaimTableHoldsTheMeasuredRows) {
 TEST(ReportWriter, NothingMeasuredMeansNoNumbers) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
-  in.claims["claims"].erase(0);  // only the untested claim and the check are left
+  json claims = synthetic_claims();
+  claims["claims"].erase(0);  // only the untested claim and the check are left
+  in.claims = doc(claims);
   const std::string md = rp::render_report(ref, in);
   // The removed claim's numbers must not appear anywhere.
   for (const char* number : {"2100", "248.4", "1005", "0.0024"}) EXPECT_EQ(md.find(number), std::string::npos) << number;
@@ -143,12 +150,16 @@ TEST(ReportWriter, NothingMeasuredMeansNoNumbers) {
 }
 
 TEST(ReportWriter, FormatsMeasurements) {
-  EXPECT_EQ(rp::format_measurement({{"group", "g"}, {"n", 0}}), "g no usable runs");
-  EXPECT_EQ(rp::format_measurement({{"group", "g"}, {"n", 1}, {"mean", 12.5}}), "g 12.5 (1)");
+  rp::Measurement m;
+  m.group = "g";
+  EXPECT_EQ(rp::format_measurement(m), "g no usable runs");
+  m.samples = {12.5};
+  m.mean = 12.5;
+  EXPECT_EQ(rp::format_measurement(m), "g 12.5 (1)");
 }
 
 TEST(ReportWriter, IndexListsEveryPaperAndBudget) {
-  rp::IndexEntry e{synthetic_claims(), "demo.md"};
+  rp::IndexEntry e{doc(synthetic_claims()), "demo.md"};
   const std::string md = rp::render_index({e});
   // Empirical columns, the decided rows, then the checks apart.
   EXPECT_NE(md.find("| demo | short | 1 | 0 | 0 | 0 | 1 | 1 of 1 | 1 | 0 | `abc123` | unknown | [demo.md](demo.md) |"),
@@ -157,23 +168,29 @@ TEST(ReportWriter, IndexListsEveryPaperAndBudget) {
   EXPECT_NE(md.find("rebuilt from its run archive (`runs/<budget>/<paper>/`), without training, by `rlrepro reanalyze`"),
             std::string::npos)
       << md;
-  e.claims["provenance"] = {{"run_builds", {{{"commit", "abc123"}, {"dirty", false}, {"runs", 4}},
-                                            {{"commit", "def456"}, {"dirty", true}, {"runs", 1}}}},
-                            {"single_clean_commit", false}};
+  rp::Provenance p;
+  p.run_builds = {{"abc123", false, 4}, {"def456", true, 1}};
+  p.single_clean_commit = false;
+  e.claims.provenance = p;
   EXPECT_NE(rp::render_index({e}).find("| **mixed or dirty:** `abc123` (4), `def456` dirty (1) |"), std::string::npos)
       << rp::render_index({e});
 }
 
 json provenance(json run_builds, const std::string& analysis_commit = "abc123", bool analysis_dirty = false) {
   return {{"analysis", {{"commit", analysis_commit}, {"dirty", analysis_dirty}}}, {"run_builds", run_builds},
-          {"warnings", json::array()}};
+          {"warnings", json::array()}, {"runs", 5}, {"imported", json::array()}, {"single_clean_commit", true}};
+}
+
+rp::ClaimsDocument with_provenance(const json& p) {
+  json claims = synthetic_claims();
+  claims["provenance"] = p;
+  return doc(claims);
 }
 
 TEST(ReportWriter, ProvenanceTableWithoutWarningForOneCleanCommit) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
-  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}}));
+  in.claims = with_provenance(provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}})));
   in.report_commit = "abc123";
   in.report_dirty = false;
   const std::string md = rp::render_report(ref, in);
@@ -186,27 +203,27 @@ TEST(ReportWriter, ProvenanceTableWithoutWarningForOneCleanCommit) {
 TEST(ReportWriter, WarnsWhenRunsComeFromSeveralCommitsOrADirtyTree) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
   in.report_commit = "abc123";
   in.report_dirty = false;
   // Two commits, one of them dirty; the warnings the analysis wrote are shown verbatim.
-  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 3}},
-                                                    {{"commit", "old999"}, {"dirty", true}, {"runs", 2}}}));
-  in.claims["provenance"]["warnings"] = {"the runs were made by 2 different commits"};
+  json two = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 3}},
+                                     {{"commit", "old999"}, {"dirty", true}, {"runs", 2}}}));
+  two["warnings"] = {"the runs were made by 2 different commits"};
+  in.claims = with_provenance(two);
   std::string md = rp::render_report(ref, in);
   EXPECT_NE(md.find("| runs read by the verdicts | `old999` (dirty: uncommitted changes) | 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("> **Warning — mixed or uncommitted code.** the runs were made by 2 different commits"),
             std::string::npos)
       << md;
   // Runs of one clean commit analysed later by another (from the archive): no warning, said plainly.
-  in.claims["provenance"] = provenance(json::array({{{"commit", "old999"}, {"dirty", false}, {"runs", 5}}}));
+  in.claims = with_provenance(provenance(json::array({{{"commit", "old999"}, {"dirty", false}, {"runs", 5}}})));
   md = rp::render_report(ref, in);
   EXPECT_EQ(md.find("Warning"), std::string::npos) << md;
   EXPECT_NE(md.find("Every run comes from the one clean commit above; a later clean commit analysed them"),
             std::string::npos)
       << md;
   // The report written by a dirty build, or by another commit than the analysis.
-  in.claims["provenance"] = provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}}));
+  in.claims = with_provenance(provenance(json::array({{{"commit", "abc123"}, {"dirty", false}, {"runs", 5}}})));
   in.report_dirty = true;
   EXPECT_NE(rp::render_report(ref, in).find("this report was written by a build with uncommitted changes"),
             std::string::npos);
@@ -214,15 +231,15 @@ TEST(ReportWriter, WarnsWhenRunsComeFromSeveralCommitsOrADirtyTree) {
   in.report_commit = "fff000";
   EXPECT_NE(rp::render_report(ref, in).find("another commit than the one that analysed the runs"), std::string::npos);
   // A results file from before provenance existed says so instead of staying silent.
-  in.claims.erase("provenance");
+  in.claims.provenance.reset();
   EXPECT_NE(rp::render_report(ref, in).find("no provenance block"), std::string::npos);
 }
 
 TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
-  json& row = in.claims["claims"][0]["rows"][0];
+  json claims = synthetic_claims();
+  json& row = claims["claims"][0]["rows"][0];
   row["first"] = row["better"];
   row["second"] = row["worse"];
   row.erase("better");
@@ -230,6 +247,7 @@ TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
   row["test"] = "tost";
   row["margin"] = 150.0;
   row["effect"] = {{"mean_difference", 1095.0}, {"ci_1m2alpha", {900.0, 1290.0}}};
+  in.claims = doc(claims);
   std::string md = rp::render_report(ref, in);
   EXPECT_NE(md.find("sac 2100.0 ± 248.4 (3); td3 1005.0 ± 63.5 (2), 1 run(s) left out; margin ±150.0; difference "
                     "1095.0, 90% CI [900.0, 1290.0]"),
@@ -237,6 +255,7 @@ TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
       << md;
   EXPECT_NE(md.find("equivalence, two one-sided Welch tests (TOST); claimed: Holm p = 0.0024"), std::string::npos) << md;
   row["test"] = "noninferiority";
+  in.claims = doc(claims);
   md = rp::render_report(ref, in);
   EXPECT_NE(md.find("margin -150.0 (one-sided)"), std::string::npos) << md;
 }
@@ -244,7 +263,7 @@ TEST(ReportWriter, EquivalenceRowsShowBothGroupsTheMarginAndTheInterval) {
 TEST(ReportWriter, RuntimeSaysHowManyRunsTheLastReplicateExecuted) {
   const rp::Reference ref = rp::parse_reference(kRef, "demo.toml", "demo");
   rp::ReportInputs in;
-  in.claims = synthetic_claims();
+  in.claims = doc(synthetic_claims());
   in.runs = {{"runs", json::array({{{"group", "sac"}, {"env", "Hopper-v4"}, {"seed", 0}, {"status", "complete"},
                                     {"wall_s", 120.0}}})},
              {"missing_algos", json::array()}};

@@ -9,6 +9,7 @@
 
 #include <boost/math/distributions/students_t.hpp>
 
+#include "tests/support/claims_file.hpp"
 #include "replicate/claim_evaluation.hpp"
 #include "replicate/reference.hpp"
 #include "tests/support/demo_reference.hpp"
@@ -112,7 +113,7 @@ rp::EvaluationContext context(const std::string& budget, std::map<std::string, s
 json evaluate(const std::string& claims, const std::string& budget = "short",
               std::map<std::string, std::vector<double>> data = samples()) {
   const rp::Reference ref = rp::parse_reference(kHeader + claims, "demo.toml", "demo");
-  return rp::evaluate_claims(ref, context(budget, std::move(data)));
+  return rlrepro::testing::as_claims_file(rp::evaluate_claims(ref, context(budget, std::move(data))));
 }
 
 const json& claim_of(const json& result, const std::string& id) {
