@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -129,7 +130,12 @@ void from(const json& v, const std::string& p, bool& out) {
   if (!v.is_boolean()) bad(p, "expected true or false");
   out = v.get<bool>();
 }
+// JSON has no NaN or infinity: a number that was not finite is written as null, and read back as NaN.
 void from(const json& v, const std::string& p, double& out) {
+  if (v.is_null()) {
+    out = kNaN;
+    return;
+  }
   if (!v.is_number()) bad(p, "expected a number");
   out = v.get<double>();
 }
@@ -141,9 +147,11 @@ void from(const json& v, const std::string& p, int64_t& out) {
   if (!v.is_number_integer()) bad(p, "expected an integer");
   out = v.get<int64_t>();
 }
-void from(const json& v, const std::string& p, uint64_t& out) {
+// Seeds, counts, sizes: any unsigned type (size_t and uint64_t are one type on LP64 Linux, not everywhere).
+template <class U, std::enable_if_t<std::is_unsigned_v<U> && !std::is_same_v<U, bool>, int> = 0>
+void from(const json& v, const std::string& p, U& out) {
   if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<int64_t>() >= 0)) bad(p, "expected a non-negative integer");
-  out = v.get<uint64_t>();
+  out = v.get<U>();
 }
 void from(const json& v, const std::string& p, json& out) {
   (void)p;
@@ -249,18 +257,6 @@ template <class T>
 void field_or_empty(const json& obj, const std::string& p, const char* key, T& out) {
   if (obj.contains(key)) from(obj[key], at(p, key), out);
 }
-// A number written as null when it is not finite.
-void nullable(const json& obj, const std::string& p, const char* key, double& out) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) bad(p, cat("missing field \"", key, "\""));
-  if (it->is_null()) out = kNaN;
-  else from(*it, at(p, key), out);
-}
-void nullable(const json& obj, const std::string& p, const char* key, std::optional<double>& out) {
-  if (!obj.contains(key)) return;
-  out.emplace();
-  nullable(obj, p, key, *out);
-}
 void object_at(const json& v, const std::string& p) {
   if (!v.is_object()) bad(p, "expected an object");
 }
@@ -299,7 +295,7 @@ void from(const json& v, const std::string& p, Effect& out) {
   field(v, p, "mean_difference", out.mean_difference);
   field(v, p, "in_claimed_direction", out.in_claimed_direction);
   field(v, p, "probability_of_improvement", out.probability_of_improvement);
-  nullable(v, p, "cohens_d", out.cohens_d);
+  field(v, p, "cohens_d", out.cohens_d);
   field(v, p, "ci95", out.ci95);
   field(v, p, "region", out.region);
   field(v, p, "ci_1m2alpha", out.ci_1m2alpha);
@@ -329,7 +325,7 @@ void from(const json& v, const std::string& p, AdaStopRecord& out) {
   field(v, p, "seeds_per_group", out.seeds_per_group);
   field(v, p, "seeds", out.seeds);
   field(v, p, "statistic", out.statistic);
-  nullable(v, p, "boundary", out.boundary);
+  field(v, p, "boundary", out.boundary);
   field(v, p, "scale", out.scale);
   field(v, p, "alpha", out.alpha);
   field(v, p, "comparisons", out.comparisons);
@@ -368,9 +364,9 @@ void from(const json& v, const std::string& p, ClaimRow& r) {
   field(v, p, "range_sensitive", r.range_sensitive);
   field(v, p, "effect", r.effect);
   field(v, p, "welch", r.welch);
-  nullable(v, p, "power", r.power);
-  nullable(v, p, "p", r.p);
-  nullable(v, p, "p_opposite", r.p_opposite);
+  field(v, p, "power", r.power);
+  field(v, p, "p", r.p);
+  field(v, p, "p_opposite", r.p_opposite);
   field(v, p, "p_adjusted", r.p_adjusted);
   field(v, p, "p_opposite_adjusted", r.p_opposite_adjusted);
   field(v, p, "family_size", r.family_size);
@@ -527,13 +523,7 @@ void from(const json& v, const std::string& p, SequentialRecord& q) {
   field(v, p, "other_rows", q.other_rows);
   field(v, p, "interims_run", q.interims_run);
   field(v, p, "done", q.done);
-  const std::string b = at(p, "boundaries");
-  if (!v.contains("boundaries") || !v["boundaries"].is_array()) bad(b, "expected a list");
-  for (size_t i = 0; i < v["boundaries"].size(); ++i) {
-    const json& x = v["boundaries"][i];
-    q.boundaries.push_back(kNaN);
-    if (!x.is_null()) from(x, at(b, i), q.boundaries.back());
-  }
+  field(v, p, "boundaries", q.boundaries);
   field(v, p, "level_spent", q.level_spent);
   field(v, p, "next_stage", q.next_stage);
   field(v, p, "waiting", q.waiting);

@@ -8,8 +8,9 @@
 //   file written by an older rlrepro, or edited by hand, fails loudly instead of reporting zeros.
 // - std::optional fields are in the file exactly when set. Strings and lists noted "empty: absent"
 //   are left out of the file when empty.
-// - "Nullable" numbers (power, p-values, Cohen's d, boundaries) are written as null when they are
-//   not finite and read back as NaN.
+// - JSON has no NaN or infinity: a number that is not finite is written as null and read back as
+//   NaN (power, p-values and Cohen's d are null whenever the test has none; boundaries before an
+//   interim has one).
 // - The row shapes: compare, count and ranking rows carry better/worse; equivalence rows first/second
 //   with their margin; value and threshold rows one sample; sensitivity rows the stable and
 //   sensitive groups. reference/SCHEMA.md describes the claim kinds that make them.
@@ -224,7 +225,8 @@ struct ImprovementProbability {
 struct AggregateBlock {
   std::vector<std::string> groups, tasks, left_out;  // tasks: those used; left_out: with why
   std::string metric;
-  std::string skipped;  // empty: absent. Non-empty: why no summary (then the three lists are absent)
+  std::string skipped;  // empty: absent. Non-empty: why no summary (then anchors, per_group and
+                        // probability_of_improvement are absent)
   std::vector<NormalizationAnchor> anchors;
   std::vector<GroupAggregate> per_group;
   std::vector<ImprovementProbability> probability_of_improvement;

@@ -543,8 +543,13 @@ fs::path report(const EnginePaths& paths, const Reference& ref, const std::strin
     for (const std::string& b : budgets) {
       const fs::path f = results_dir(paths, "baselines", b) / "claims.json";
       if (fs::exists(f)) {
-        in.fidelity = load_claims_document(f);
-        in.fidelity_source = cat("results/baselines/", b, "/claims.json");
+        try {
+          in.fidelity = load_claims_document(f);
+          in.fidelity_source = cat("results/baselines/", b, "/claims.json");
+        } catch (const Error& e) {
+          // Another paper's results must not stop this report: its section says what it could not read.
+          in.fidelity_source = cat("results/baselines/", b, "/claims.json could not be read (", e.what(), ")");
+        }
         break;
       }
     }

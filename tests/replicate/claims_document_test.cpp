@@ -5,11 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <sstream>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "replicate/claims_document.hpp"
+#include "replicate/engine.hpp"
+#include "tests/support/temp_dir.hpp"
 
+namespace fs = std::filesystem;
 namespace rp = rlrepro::replicate;
 using json = nlohmann::json;
 
@@ -114,4 +120,29 @@ TEST(ClaimsDocument, AnOpenEquivalenceRegionIsWrittenAsInf) {
   const rp::ClaimsDocument back = rp::read_claims_document(j);
   EXPECT_EQ(back.claims[0].rows[0].effect->region->low, -5.0);
   EXPECT_TRUE(std::isinf(back.claims[0].rows[0].effect->region->high));
+}
+
+// A baselines results file that this build cannot read must not stop another paper's report: the
+// fidelity section says which file and why, and the report is written.
+TEST(ClaimsDocument, AnUnreadableBaselinesFileLeavesTheFidelitySectionSayingWhy) {
+  const fs::path tmp = rlrepro::testing::fresh_temp_dir("claims_document_fidelity");
+  rp::EnginePaths paths = rp::default_paths(rp::locate_source_dir());
+  paths.runs = tmp / "runs";
+  paths.results = tmp / "results";
+  paths.reports = tmp / "reports";
+  rp::ClaimsDocument d = one_row_document();
+  d.paper = "spac";
+  d.claims.clear();
+  fs::create_directories(paths.results / "spac" / "short");
+  rlrepro::write_file_atomic(paths.results / "spac" / "short" / "claims.json", rp::to_json(d).dump(2));
+  fs::create_directories(paths.results / "baselines" / "short");
+  rlrepro::write_file_atomic(paths.results / "baselines" / "short" / "claims.json", "{\"paper\": \"baselines\"}");
+  std::ostringstream out;
+  const fs::path md = rp::report(paths, "spac", "short", false, out);
+  const std::string text = rlrepro::read_file(md);
+  EXPECT_NE(text.find("results/baselines/short/claims.json could not be read"), std::string::npos) << text;
+  EXPECT_NE(text.find("missing field \"title\""), std::string::npos) << text;
+  // The index leaves the file out and says so.
+  EXPECT_NE(out.str().find("[report] index: leaving out"), std::string::npos) << out.str();
+  fs::remove_all(tmp);
 }
