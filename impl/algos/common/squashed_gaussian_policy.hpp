@@ -1,7 +1,7 @@
 #pragma once
 // SAC's actor (also SPAC's and EAC's Gaussian one): an MLP obs -> [mean; raw log-std] (one Linear
-// head of 2|A| outputs, which is exactly the course project's two Linear heads mu and log_std on the
-// shared trunk), log-std hard-clamped to [log_std_min, log_std_max] = [-20, 2] as in Haarnoja's
+// head of 2|A| outputs, as in Haarnoja's reference code, and equal to two Linear heads mu and
+// log_std on the shared trunk as the PyTorch ports write it), log-std hard-clamped to [log_std_min, log_std_max] = [-20, 2] as in Haarnoja's
 // reference code and the common PyTorch ports (pranz24, SpinningUp), and a tanh-squashed Gaussian
 // on [-1, 1]^|A|. The caller maps [-1, 1] to the env's box (see action_scaling.hpp), so the entropy
 // and the target entropy -|A| do not depend on the env's action units.

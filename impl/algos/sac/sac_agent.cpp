@@ -94,7 +94,7 @@ void register_sac_algos(std::vector<AlgoEntry>& registry) {
   const auto add = [&](std::string name, std::string description, SacSettings defaults) {
     registry.push_back(algo_entry<SacConfig>(std::move(name), std::move(description), defaults, algos::make_sac_agent));
   };
-  add("sac", "SAC v2: twin Q, target Q, automatic temperature (defaults: D3QN/PPO/SAC course project, Haarnoja 2018b)",
+  add("sac", "SAC v2: twin Q, target Q, automatic temperature (defaults: Haarnoja et al. 2018b and softlearning)",
       SacSettings{});
   SacSettings v1;
   v1.variant = algos::SacVariant::V1;

@@ -9,23 +9,23 @@ namespace rlrepro::algos {
 void SacSettings::bind(ParamSet& ps) {
   ps.add_choice("variant", &variant, {{SacVariant::V2, "v2"}, {SacVariant::V1, "v1"}},
                 "v2 (twin Q, target Q; Haarnoja et al. 2018b) or v1 (V and target V; 2018a)");
-  ps.add("hidden", &hidden, "hidden layer sizes of actor, critics and V (course project: 256,256 ReLU)");
+  ps.add("hidden", &hidden, "hidden layer sizes of actor, critics and V (Haarnoja et al. 2018a App. D, softlearning: 256,256 ReLU)");
   ps.add("twin_q", &twin_q, "two Q-functions, minimum used in targets and actor loss (both SAC papers)");
-  ps.add("lr", &lr, "Adam learning rate of actor, critics and V (course project: 3e-4)");
+  ps.add("lr", &lr, "Adam learning rate of actor, critics and V (softlearning: 3e-4)");
   ps.add("alpha_lr", &alpha_lr, "Adam learning rate of log(alpha) (Haarnoja et al. 2018b: 3e-4)");
-  ps.add("gamma", &gamma, "discount (course project: 0.99)");
-  ps.add("tau", &tau, "Polyak rate of the target networks, every update (course project: 0.005)");
-  ps.add("batch_size", &batch_size, "minibatch size (course project: 256)");
-  ps.add("buffer_size", &buffer_size, "replay capacity (course project: 1e6)");
-  ps.add("start_steps", &start_steps, "uniformly random actions for the first N env steps (course project: 10000)");
-  ps.add("update_after", &update_after, "first update at this env step; -1 = start_steps (course project)");
-  ps.add("updates_per_step", &updates_per_step, "gradient steps per env step (course project: 1)");
-  ps.add("auto_alpha", &auto_alpha, "tune the temperature (course project eq. 22) instead of fixing it");
-  ps.add("alpha", &alpha, "fixed temperature when auto_alpha is false (course project: 0.2)");
+  ps.add("gamma", &gamma, "discount (softlearning: 0.99)");
+  ps.add("tau", &tau, "Polyak rate of the target networks, every update (softlearning: 0.005)");
+  ps.add("batch_size", &batch_size, "minibatch size (softlearning: 256)");
+  ps.add("buffer_size", &buffer_size, "replay capacity (haarnoja/sac, softlearning: 1e6)");
+  ps.add("start_steps", &start_steps, "uniformly random actions for the first N env steps (softlearning: 10 episodes, 10000 on 1000-step tasks)");
+  ps.add("update_after", &update_after, "first update at this env step; -1 = start_steps (softlearning trains after its warm-up)");
+  ps.add("updates_per_step", &updates_per_step, "gradient steps per env step (softlearning: 1)");
+  ps.add("auto_alpha", &auto_alpha, "tune the temperature (Haarnoja et al. 2018b, Sec. 5) instead of fixing it");
+  ps.add("alpha", &alpha, "fixed temperature when auto_alpha is false (Haarnoja et al. 2018a: reward scale 5, i.e. 0.2, on Hopper, HalfCheetah, Walker2d, Ant)");
   ps.add("initial_alpha", &initial_alpha, "initial temperature when tuned (softlearning / SB3: 1.0)");
   ps.add("target_entropy_per_dim", &target_entropy_per_dim, "target entropy H0 = this * |A| (Haarnoja 2018b: -1)");
   ps.add_choice("alpha_loss", &alpha_loss, {{AlphaLoss::Alpha, "alpha"}, {AlphaLoss::LogAlpha, "log_alpha"}},
-                "alpha (eq. 22: alpha * E[-logp - H0]) or log_alpha (softlearning's form)");
+                "alpha (alpha * E[-logp - H0], softlearning since 2020) or log_alpha (log(alpha) in its place: softlearning 2018-2020, SB3)");
   ps.add("log_std_min", &log_std_min, "log-std clamp, lower (Haarnoja's code: -20)");
   ps.add("log_std_max", &log_std_max, "log-std clamp, upper (Haarnoja's code: 2)");
   ps.add("per", &per, "prioritized replay (course project Sec. 4.2)");

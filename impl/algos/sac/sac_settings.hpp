@@ -1,9 +1,11 @@
 #pragma once
-// SAC's hyperparameters. Defaults: the D3QN/PPO/SAC course project's appendix (256-256 ReLU, Adam
-// lr 3e-4, gamma 0.99, batch 256, buffer 1e6, tau 0.005, one batch per env step after the first
-// 10,000 steps, alpha 0.2 when fixed, PER beta_1 0.6 and beta_2 0.4 + 0.001 per env step up to 1),
-// and where it is silent Haarnoja et al. 2018b (arXiv 1812.05905) and its reference code
-// (softlearning): target entropy -|A|, initial temperature 1, log-std clamped to [-20, 2].
+// SAC's hyperparameters. Defaults: the SAC authors' (Haarnoja et al. 2018a, arXiv 1801.01290; 2018b,
+// arXiv 1812.05905) and their reference code (github rail-berkeley/softlearning, haarnoja/sac):
+// 256-256 ReLU, Adam lr 3e-4, gamma 0.99, batch 256, buffer 1e6, tau 0.005 every update, one batch
+// per env step after 10,000 uniformly random steps (softlearning's 10 episodes of a 1000-step task),
+// the temperature tuned from 1 towards the target entropy -|A|, log-std clamped to [-20, 2] (the
+// 2018 code), and alpha 0.2 when fixed (2018a's reward scale 5). The prioritized-replay settings
+// are the D3QN/PPO/SAC course project's (beta_1 0.6, beta_2 0.4 + 0.001 per env step up to 1).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,7 +36,7 @@ struct SacSettings {
   int64_t start_steps = 10000;       // uniformly random actions first
   int64_t update_after = -1;         // first update at this env step; -1: start_steps
   int updates_per_step = 1;
-  bool auto_alpha = true;            // eq. 22 of the course project
+  bool auto_alpha = true;            // Haarnoja et al. 2018b, Sec. 5
   double alpha = 0.2;                // the fixed temperature
   double initial_alpha = 1.0;        // start of the tuned temperature (softlearning, SB3)
   double target_entropy_per_dim = -1.0;  // H0 = this * |A| (the -|A| heuristic)

@@ -2,7 +2,7 @@
 // SPAC's hyperparameters. The paper (Section V) gives only the network shapes: two hidden layers of
 // 100 units and a mixture of four Gaussians for the multi-goal worlds (V-A), 256-256 for Torcs (V-C),
 // "identical multi-layer perceptrons" for MuJoCo (V-B); everything else is SAC's default where the paper is
-// silent (the course project's appendix, as in sac_settings.hpp): 256-256 ReLU, Adam lr 3e-4,
+// silent (the SAC authors' settings, as in sac_settings.hpp): 256-256 ReLU, Adam lr 3e-4,
 // gamma 0.99, batch 256, buffer 1e6, tau 0.005, one update per env step after 10,000 random steps,
 // log-std clamped to [-20, 2], and the fixed temperature alpha = 0.2 of SAC (the paper states no
 // value of its regularisation coefficient; Fig. 4 sweeps it on Torcs without numbers in our text).
