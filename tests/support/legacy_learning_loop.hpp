@@ -4,8 +4,16 @@
 // SpacLearning.InvertedPendulumSeed{0,1,2}. Every other learning test drives the real loop
 // (learning_loop.hpp). On the real loop's streams SPAC seed 0 first reaches 950 at 34,000 env
 // steps, past the 30,000 of its criterion (issue 9); rather than widen the criterion after seeing
-// that, these tests keep the streams they were written against until the finding is understood
-// (its policy std sits at the log-std clamp exp(2) for the whole run). Remove this file with it.
+// that, these tests keep the streams they were written against. Its policy std sits at the log-std
+// clamp exp(2) for the whole run, and that part is understood: SPAC's policy is an unsquashed
+// Gaussian whose samples are clipped to the unit box for the env and the critic (spac_core.hpp), so
+// the sparse Tsallis bonus alpha/2 (1 - int pi^2) grows with every std (d/d sigma > 0 always) while
+// the critic of clipped actions hardly charges for it; the std runs to the clamp, where torch.clamp's
+// gradient holds it, and the mean learns through a likelihood-ratio gradient whose variance that
+// wide std makes large, which is why SPAC needs more steps than SAC and why its step count varies
+// with the seed's streams. What is open is the criterion: 30,000 steps was written against these
+// streams, and it is not changed after seeing the real loop's 34,000. Remove this file when a
+// criterion set independently of both (e.g. from the SPAC paper's own curves) replaces it.
 #include <cstdint>
 
 #include "algos/agent.hpp"
