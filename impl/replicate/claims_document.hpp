@@ -4,8 +4,9 @@
 // sequential driver and the calibration pool, which read it back. One definition of every field.
 //
 // - to_json gives the file's content; read_claims_document is the one reader. The reader is strict:
-//   a missing or mistyped field is an error naming its path ("claims[3].rows[0].better.n: ..."), so a
-//   file written by an older rlrepro, or edited by hand, fails loudly instead of reporting zeros.
+//   a missing or mistyped field is an error naming its path ("claims[3] (its id).rows[0].better:
+//   missing field "n""), so a file written by an older rlrepro, or edited by hand, fails loudly
+//   instead of reporting zeros.
 // - std::optional fields are in the file exactly when set. Strings and lists noted "empty: absent"
 //   are left out of the file when empty.
 // - JSON has no NaN or infinity: a number that is not finite is written as null and read back as
