@@ -59,8 +59,6 @@ struct Row {
   std::string comparison_key, better_env, worse_env;
   std::map<uint64_t, double> x_by_seed, y_by_seed;
   bool sequential = false;  // decided by AdaStop at a sequential budget
-  Verdict verdict = Verdict::inconclusive;
-  std::string reason;
 };
 
 struct Evaluated {
@@ -89,32 +87,32 @@ MetricSpec metric_spec(const Claim& c, const Reference& ref) {
 
 Measurement measurement(const Reference& ref, const std::string& claim_id, const std::string& group,
                         const std::string& env, const GroupSample& s) {
-  Measurement j;
-  j.group = group;
-  j.algo = ref.group(group).algo;
-  j.env = env;
-  j.seeds = s.seeds;
-  j.samples = s.values;
-  j.excluded = s.excluded;
+  Measurement m;
+  m.group = group;
+  m.algo = ref.group(group).algo;
+  m.env = env;
+  m.seeds = s.seeds;
+  m.samples = s.values;
+  m.excluded = s.excluded;
   if (!s.origins.empty()) {
-    j.origins.emplace();
-    for (const auto& o : s.origins) j.origins->push_back({o.hash, o.commit, o.dirty});
+    m.origins.emplace();
+    for (const auto& o : s.origins) m.origins->push_back({o.hash, o.commit, o.dirty});
   }
-  if (!s.values.empty()) j.mean = stats::mean(s.values);
+  if (!s.values.empty()) m.mean = stats::mean(s.values);
   if (s.values.size() >= 2) {
     const MeanInterval ci = t_interval(s.values);
-    j.std = ci.std;
-    j.ci95 = Interval{ci.low, ci.high};
+    m.std = ci.std;
+    m.ci95 = Interval{ci.low, ci.high};
     if (ci.std > 0) {
       Rng rng(fnv1a64(claim_id + "/" + group + "/" + env));
       stats::BootstrapOptions opt;
       opt.resamples = ref.stats.bootstrap_resamples;
       opt.method = stats::BootstrapMethod::percentile;
       const auto b = stats::bootstrap_ci(s.values, stats::mean_statistic(), rng, opt);
-      j.bootstrap_ci95 = Interval{b.low, b.high};
+      m.bootstrap_ci95 = Interval{b.low, b.high};
     }
   }
-  return j;
+  return m;
 }
 
 bool all_equal(const std::vector<double>& v) {
@@ -579,8 +577,8 @@ std::string seeds_text(const std::optional<stats::SeedsNeeded>& need, double tar
 // (reference/SCHEMA.md, "Verdicts"; replicate/verdict.hpp).
 void decide_row(Row& r, const std::string& where, double alpha, int family_size, double target_power) {
   if (!r.usable) {
-    r.verdict = Verdict::inconclusive;
-    r.reason = r.unusable_reason;
+    r.doc.verdict = Verdict::inconclusive;
+    r.doc.reason = r.unusable_reason;
     return;
   }
   const double pc = r.doc.p_adjusted.value_or(kNaN), po = r.doc.p_opposite_adjusted.value_or(kNaN);
@@ -590,26 +588,26 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
   if (r.ci_rule) {
     // Reproduced unless the value is rejected (the interval rule of `ci_contains`).
     const bool rejected = std::isfinite(po) && po < alpha;
-    r.verdict = rejected ? Verdict::not_reproduced : Verdict::reproduced;
-    r.reason = cat(rejected ? r.opposite_subject + " significantly " + r.opposite : r.subject + " " + r.claimed, " ",
+    r.doc.verdict = rejected ? Verdict::not_reproduced : Verdict::reproduced;
+    r.doc.reason = cat(rejected ? r.opposite_subject + " significantly " + r.opposite : r.subject + " " + r.claimed, " ",
                    where, " (the t-interval ", rejected ? "excludes" : "contains", " the value; Holm p = ", fmt_p(po),
                    of, ")");
     return;
   }
   if (std::isfinite(pc) && pc < alpha) {
-    r.verdict = Verdict::reproduced;
-    r.reason = cat(r.subject, " significantly ", r.claimed, " ", where, ", Holm p = ", fmt_p(pc), of);
+    r.doc.verdict = Verdict::reproduced;
+    r.doc.reason = cat(r.subject, " significantly ", r.claimed, " ", where, ", Holm p = ", fmt_p(pc), of);
     return;
   }
   if (std::isfinite(po) && po < alpha) {
-    r.verdict = Verdict::not_reproduced;
-    r.reason = cat(r.opposite_subject, " significantly ", r.opposite, " ", where, ", Holm p = ", fmt_p(po), of);
+    r.doc.verdict = Verdict::not_reproduced;
+    r.doc.reason = cat(r.opposite_subject, " significantly ", r.opposite, " ", where, ", Holm p = ", fmt_p(po), of);
     return;
   }
   const bool tost = r.margin_test && *r.margin_test == stats::MarginTest::tost;
   if (!r.claimed_side) {
     // Opposite side observed, not significant: more seeds would more likely show the opposite.
-    r.verdict = Verdict::leans_against;
+    r.doc.verdict = Verdict::leans_against;
     // The shift that the opposite test would have to show: the difference itself (compare), its
     // distance beyond the margin (non-inferiority: below -margin; TOST: outside on the nearer side,
     // tested at alpha/2 on each side).
@@ -620,12 +618,12 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
     else
       need = seeds_for(r, -r.difference, a_strict, target_power);
     if (need) r.doc.seeds_needed_opposite = SeedsNeededRecord{need->reached, need->seeds, a_strict, target_power};
-    r.reason = cat("observed: ", r.opposite_subject, " ", r.opposite, " ", where, ", not significant (Holm p = ",
+    r.doc.reason = cat("observed: ", r.opposite_subject, " ", r.opposite, " ", where, ", not significant (Holm p = ",
                    fmt_p(po), of, ", raw ", fmt_p(r.p_opp), ")",
                    seeds_text(need, target_power, F, "decide this opposite direction"));
     return;
   }
-  r.verdict = Verdict::inconclusive;
+  r.doc.verdict = Verdict::inconclusive;
   std::optional<stats::SeedsNeeded> need;
   if (r.has_power && r.margin_test) {
     need = stats::margin_seeds_needed(*r.margin_test, r.difference, r.std_x, r.std_y, r.margin, a_strict, target_power);
@@ -635,7 +633,7 @@ void decide_row(Row& r, const std::string& where, double alpha, int family_size,
   if (need) r.doc.seeds_needed = SeedsNeededRecord{need->reached, need->seeds, a_strict, target_power};
   const std::string power =
       r.doc.power && std::isfinite(*r.doc.power) ? cat("; power ", fmt_p(*r.doc.power), " at the observed effect") : "";
-  r.reason = cat("observed: ", r.subject, " ", r.claimed, " ", where, ", not significant (Holm p = ", fmt_p(pc), of,
+  r.doc.reason = cat("observed: ", r.subject, " ", r.claimed, " ", where, ", not significant (Holm p = ", fmt_p(pc), of,
                  ", raw ", fmt_p(r.p_claim), ")", power, seeds_text(need, target_power, F, "give"));
 }
 
@@ -647,9 +645,9 @@ std::string row_name(const Row& r) { return cat(r.doc.env, " ", r.doc.label); }
 Verdict aggregate(const std::vector<Row>& rows, const std::string& require, std::string& reason) {
   std::vector<const Row*> rep, notrep, leans;
   for (const auto& r : rows) {
-    if (r.verdict == Verdict::reproduced) rep.push_back(&r);
-    if (r.verdict == Verdict::not_reproduced) notrep.push_back(&r);
-    if (r.verdict == Verdict::leans_against) leans.push_back(&r);
+    if (r.doc.verdict == Verdict::reproduced) rep.push_back(&r);
+    if (r.doc.verdict == Verdict::not_reproduced) notrep.push_back(&r);
+    if (r.doc.verdict == Verdict::leans_against) leans.push_back(&r);
   }
   const size_t n = rows.size();
   if (n == 0) {
@@ -658,7 +656,7 @@ Verdict aggregate(const std::vector<Row>& rows, const std::string& require, std:
   }
   auto named = [](const std::vector<const Row*>& rs) {
     std::string out;
-    for (size_t i = 0; i < rs.size() && i < 3; ++i) out += cat(i ? "; " : "", row_name(*rs[i]), " (", rs[i]->reason, ")");
+    for (size_t i = 0; i < rs.size() && i < 3; ++i) out += cat(i ? "; " : "", row_name(*rs[i]), " (", rs[i]->doc.reason, ")");
     if (rs.size() > 3) out += cat("; and ", rs.size() - 3, " more");
     return out;
   };
@@ -707,8 +705,8 @@ Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::strin
     for (const auto& r : rows) {
       if (r.doc.env != env) continue;
       ++total;
-      rep += r.verdict == Verdict::reproduced;
-      opp += r.verdict == Verdict::not_reproduced;
+      rep += r.doc.verdict == Verdict::reproduced;
+      opp += r.doc.verdict == Verdict::not_reproduced;
     }
     const char* outcome = opp > 0 ? "loss" : (total > 0 && rep == total ? "win" : "undecided");
     if (!c.better_set.empty()) {
@@ -716,7 +714,7 @@ Verdict aggregate_count(const Claim& c, const std::vector<Row>& rows, std::strin
       // group beats every one of them.
       auto verdict_of = [&](const std::string& b, const std::string& w) {
         for (const auto& r : rows)
-          if (r.doc.env == env && r.phrase_group == b && r.other_group == w) return r.verdict;
+          if (r.doc.env == env && r.phrase_group == b && r.other_group == w) return r.doc.verdict;
         return Verdict::inconclusive;
       };
       bool won = false, lost = false;
@@ -813,17 +811,17 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
   r.sequential = true;
   switch (d.decision) {
     case stats::AdaStopDecision::larger:
-      r.verdict = Verdict::reproduced;
-      r.reason = cat(r.subject, " significantly ", r.claimed, " ", where, " (", test, ")");
+      r.doc.verdict = Verdict::reproduced;
+      r.doc.reason = cat(r.subject, " significantly ", r.claimed, " ", where, " (", test, ")");
       return;
     case stats::AdaStopDecision::smaller:
-      r.verdict = Verdict::not_reproduced;
-      r.reason = cat(r.opposite_subject, " significantly ", r.opposite, " ", where, " (", test, ")");
+      r.doc.verdict = Verdict::not_reproduced;
+      r.doc.reason = cat(r.opposite_subject, " significantly ", r.opposite, " ", where, " (", test, ")");
       return;
     case stats::AdaStopDecision::equal:
       // Leans against only when the opposite side was observed (not for a difference of exactly 0).
-      r.verdict = diff < 0 ? Verdict::leans_against : Verdict::inconclusive;
-      r.reason = cat("no difference found by the last interim; observed: ", observed, " (", test, ")");
+      r.doc.verdict = diff < 0 ? Verdict::leans_against : Verdict::inconclusive;
+      r.doc.reason = cat("no difference found by the last interim; observed: ", observed, " (", test, ")");
       return;
     case stats::AdaStopDecision::open: {
       expected_last_stage = q.K;
@@ -834,8 +832,8 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
           expected_last_stage = std::clamp((need.seeds + q.n - 1) / q.n, out.interims_run + 1, q.K);
       }
       r.doc.adastop->expected_last_stage = expected_last_stage;
-      r.verdict = Verdict::inconclusive;
-      r.reason = cat("open after ", out.interims_run, " of ", q.K, " interims",
+      r.doc.verdict = Verdict::inconclusive;
+      r.doc.reason = cat("open after ", out.interims_run, " of ", q.K, " interims",
                      out.waiting.empty() ? std::string() : cat(" (", out.waiting, ")"), "; observed: ", observed, " (",
                      test, ")");
       return;
@@ -1100,8 +1098,8 @@ ClaimsDocument evaluate_claims(const Reference& ref, const EvaluationContext& ct
   for (auto& e : all) {
     for (auto& r : e.rows) {
       if (e.decidable && r.excluded) {
-        r.verdict = Verdict::not_at_budget;
-        r.reason = cat("not tested at this budget by rule ", r.excluded->rule, " (SCHEMA.md): ", r.excluded->reason);
+        r.doc.verdict = Verdict::not_at_budget;
+        r.doc.reason = cat("not tested at this budget by rule ", r.excluded->rule, " (SCHEMA.md): ", r.excluded->reason);
         r.doc.excluded_by = ExclusionRecord{r.excluded->rule, r.excluded->reason};
       } else if (e.decidable && seq && r.comparison) {
         const std::string& env = r.doc.env;
@@ -1115,7 +1113,7 @@ ClaimsDocument evaluate_claims(const Reference& ref, const EvaluationContext& ct
         for (const auto& pair : {std::make_pair(r.phrase_group, r.better_env), std::make_pair(r.other_group, r.worse_env)})
           if (last > 0) expected_last[pair] = std::max(expected_last[pair], last);
         ++rows_tested;
-        rows_decided += is_decided(r.verdict);
+        rows_decided += is_decided(r.doc.verdict);
       } else if (e.decidable) {
         r.doc.p = r.p_claim;  // null in the file when not finite
         r.doc.p_opposite = r.p_opp;
@@ -1126,19 +1124,17 @@ ClaimsDocument evaluate_claims(const Reference& ref, const EvaluationContext& ct
                    alpha_fixed, family, ref.stats.target_power);
         // The paper's one rule for margins, tolerances and bounds, on every line that uses one.
         if (!ref.stats.margin_rule.empty() && (r.doc.margin || r.doc.tolerance || r.doc.bound))
-          r.reason += cat(" [margin rule: ", ref.stats.margin_rule, "]");
+          r.doc.reason += cat(" [margin rule: ", ref.stats.margin_rule, "]");
         ++rows_tested;
-        rows_decided += is_decided(r.verdict);
+        rows_decided += is_decided(r.doc.verdict);
       } else {
         // Not tested at this budget: the measured values only, no p-values (they would read like
         // evidence for or against a claim that this budget cannot decide).
         r.doc.p_adjusted.reset();
         r.doc.p_opposite_adjusted.reset();
-        r.verdict = *e.fixed_verdict;
-        r.reason = r.usable ? "measured values shown; not tested at this budget" : r.unusable_reason;
+        r.doc.verdict = *e.fixed_verdict;
+        r.doc.reason = r.usable ? "measured values shown; not tested at this budget" : r.unusable_reason;
       }
-      r.doc.verdict = r.verdict;
-      r.doc.reason = r.reason;
     }
     Verdict verdict = e.fixed_verdict.value_or(Verdict::inconclusive);
     std::string reason = e.fixed_reason;
