@@ -32,7 +32,7 @@ struct Args {
 rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
   auto a = std::make_shared<Args>();
   auto* cmd = parent.add_subcommand("update-ppo", "PPO minibatch steps/s (one full iteration at a time) beside the GEMM rate of its shapes");
-  cmd->add_option("--algo", a->algo, "ppo or ppo-course")->default_val("ppo");
+  cmd->add_option("--algo", a->algo, "ppo (other configurations by --set, e.g. the D3QN/PPO/SAC study's hidden 256,256 and init=pytorch)")->default_val("ppo");
   cmd->add_option("--obs", a->obs, "Observation dimension")->default_val(17);
   cmd->add_option("--act", a->act, "Action dimension")->default_val(6);
   cmd->add_option("--hidden", a->hidden, "Hidden layer sizes")->default_val("64,64");

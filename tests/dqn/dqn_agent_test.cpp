@@ -38,8 +38,13 @@ void drive(DqnAgent& agent, int64_t first, int64_t steps, uint64_t seed, Each ea
   }
 }
 
+// A small agent that learns from the fourth transition: Adam, epsilon decaying from step 0 and greedy
+// evaluation, set here rather than inherited from the library's (Nature DQN) defaults.
 DqnSettings small_settings() {
   DqnSettings s;
+  s.optimizer = "adam";
+  s.eps_decay_start = 0;
+  s.eval_epsilon = 0.0;
   s.hidden = {8};
   s.batch_size = 4;
   s.buffer_size = 100;
@@ -139,20 +144,54 @@ TEST(DqnReplay, TerminalIsStoredTruncatedIsNot) {
   EXPECT_FALSE(agent.replay().terminated(13));
 }
 
+TEST(DqnSettingsTest, PlainNamesDefaultToNatureDqn) {
+  // Mnih et al. 2015, Extended Data Table 1, and the released code (deepmind/dqn): minibatch 32,
+  // replay memory 1,000,000, target update 10,000 (agent steps in the code), discount 0.99, update
+  // frequency 4, RMSProp learning rate 0.00025 with squared gradient momentum 0.95 and min squared
+  // gradient 0.01, epsilon 1 -> 0.1 over 1,000,000 frames starting at the replay start size 50,000,
+  // which is also when learning starts; evaluation at epsilon 0.05.
+  for (const char* name : {"dqn", "ddqn", "dueling", "d3qn"}) {
+    SCOPED_TRACE(name);
+    TrainSpec spec;
+    spec.algo = name;
+    spec.env = "CartPole-v1";
+    const nlohmann::json p = resolved_algo_params(spec);
+    EXPECT_EQ(p.at("batch_size"), 32);
+    EXPECT_EQ(p.at("buffer_size"), 1000000);
+    EXPECT_EQ(p.at("target_update_every"), 10000);
+    EXPECT_DOUBLE_EQ(p.at("gamma").get<double>(), 0.99);
+    EXPECT_EQ(p.at("train_every"), 4);
+    EXPECT_EQ(p.at("optimizer"), "rmsprop");
+    EXPECT_DOUBLE_EQ(p.at("lr").get<double>(), 2.5e-4);
+    EXPECT_DOUBLE_EQ(p.at("rmsprop_alpha").get<double>(), 0.95);
+    EXPECT_DOUBLE_EQ(p.at("rmsprop_eps").get<double>(), 0.01);
+    EXPECT_EQ(p.at("rmsprop_centered"), true);
+    EXPECT_DOUBLE_EQ(p.at("rmsprop_momentum").get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(p.at("eps_start").get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(p.at("eps_end").get<double>(), 0.1);
+    EXPECT_EQ(p.at("eps_decay_steps"), 1000000);
+    EXPECT_EQ(p.at("eps_decay_start"), 50000);
+    EXPECT_EQ(p.at("learning_starts"), 50000);
+    EXPECT_DOUBLE_EQ(p.at("eval_epsilon").get<double>(), 0.05);
+    EXPECT_DOUBLE_EQ(p.at("smooth_l1_beta").get<double>(), 1.0);  // error clipped to [-1, 1]
+    EXPECT_DOUBLE_EQ(p.at("max_grad_norm").get<double>(), 0.0);
+  }
+}
+
 TEST(DqnSettingsTest, BudgetScaleScalesExactlyTheScheduleLengths) {
-  DqnSettings s = paper_dqn_settings();
+  DqnSettings s = nature_dqn_settings();
   s.budget_scale = 0.01;
   const DqnSettings e = s.scaled();
-  EXPECT_EQ(e.buffer_size, 2000);
-  EXPECT_EQ(e.learning_starts, 5);
+  EXPECT_EQ(e.buffer_size, 10000);
+  EXPECT_EQ(e.learning_starts, 500);
   EXPECT_EQ(e.target_update_every, 100);
   EXPECT_EQ(e.eps_decay_steps, 10000);
   EXPECT_EQ(e.random_start_steps, 0);
-  EXPECT_EQ(e.eps_decay_start, 0);
+  EXPECT_EQ(e.eps_decay_start, 500);
   EXPECT_EQ(e.batch_size, 32);
   EXPECT_EQ(e.train_every, 4);
   EXPECT_EQ(e.gradient_steps, 1);
-  EXPECT_DOUBLE_EQ(e.lr, 6.25e-5);
+  EXPECT_DOUBLE_EQ(e.lr, 2.5e-4);
   EXPECT_DOUBLE_EQ(e.gamma, 0.99);
   DqnSettings m = minatar_dqn_settings();
   m.budget_scale = 0.1;
@@ -164,7 +203,7 @@ TEST(DqnSettingsTest, BudgetScaleScalesExactlyTheScheduleLengths) {
 }
 
 TEST(DqnSettingsTest, BadValuesNameTheKey) {
-  DqnConfig config("dqn", paper_dqn_settings());
+  DqnConfig config("dqn", nature_dqn_settings());
   config.params().set("train_every", "0");
   try {
     make_dqn_agent(config.settings, kObs4, kTwoActions, 1);
@@ -173,7 +212,7 @@ TEST(DqnSettingsTest, BadValuesNameTheKey) {
     EXPECT_NE(std::string(e.what()).find("train_every"), std::string::npos) << e.what();
   }
   EXPECT_THROW(config.params().set("no_such_key", "1"), Error);
-  EXPECT_THROW(make_dqn_agent(paper_dqn_settings(), kObs4, Space::box(std::vector<int>{1}, -1, 1), 1), Error);
+  EXPECT_THROW(make_dqn_agent(nature_dqn_settings(), kObs4, Space::box(std::vector<int>{1}, -1, 1), 1), Error);
 }
 
 TEST(DqnHeldout, FirstStatesKeptAndMeanMaxQComputedFromThem) {

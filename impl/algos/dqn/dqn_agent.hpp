@@ -2,14 +2,14 @@
 // The DQN family as an Agent of the training loop: float32 Q-networks (DqnCore<float>), uniform
 // replay, epsilon-greedy acting, a fixed set of held-out states for the Q-estimate diagnostic.
 // Registered names (every key stays settable with --set; a name only picks defaults):
-//   dqn, ddqn, dueling, d3qn               D3QN course project, Appendix A.1 settings
+//   dqn, ddqn, dueling, d3qn               Nature DQN's settings (Mnih et al. 2015)
 //   dqn-minatar, ddqn-minatar, dueling-minatar, d3qn-minatar   MinAtar's example DQN settings
 //   dqn-zoo-cartpole                       RL Baselines3 Zoo's tuned CartPole-v1 DQN
 // Per env step: observe() stores the transition (and the first heldout_states observations);
 // update(t) runs gradient_steps minibatch updates when t % train_every == 0, t >= learning_starts
 // and the replay holds a batch, then copies the target when t % target_update_every == 0 (CleanRL's
 // order; Stable-Baselines3 copies before training, which differs only where both periods divide t).
-// Evaluation acts with eval_epsilon (0: greedy, as the paper); ties go to the lowest action index.
+// Evaluation acts with eval_epsilon (Nature: 0.05; 0 is greedy); ties go to the lowest action index.
 #include <memory>
 #include <string>
 #include <vector>

@@ -9,40 +9,40 @@
 namespace rlrepro::algos {
 
 void DqnSettings::bind(ParamSet& ps) {
-  ps.add("double_q", &double_q, "Double DQN target (D3QN paper eq. 4): argmax from the online net, value from the target");
-  ps.add("dueling", &dueling, "dueling head (D3QN paper eq. 3, mean-subtracted advantage)");
+  ps.add("double_q", &double_q, "Double DQN target (van Hasselt et al. 2016): argmax from the online net, value from the target");
+  ps.add("dueling", &dueling, "dueling head (Wang et al. 2016, mean-subtracted advantage)");
   ps.add("hidden", &hidden,
          "hidden sizes: MLP for vector obs, FC after the conv for image obs (MinAtar: 128; Zoo CartPole: 256,256)");
   ps.add("conv_channels", &conv_channels, "image obs: filters of the one 3x3 stride-1 conv (MinAtar: 16)");
   ps.add("conv_kernel", &conv_kernel, "image obs: conv kernel size (MinAtar: 3)");
-  ps.add("optimizer", &optimizer, "adam (paper A.1, SB3) or rmsprop (centred; MinAtar dqn.py)");
-  ps.add("lr", &lr, "learning rate (paper A.1: 6.25e-5; MinAtar: 2.5e-4; Zoo CartPole: 2.3e-3)");
-  ps.add("adam_eps", &adam_eps, "Adam epsilon (torch default 1e-8; the paper names none)");
-  ps.add("rmsprop_alpha", &rmsprop_alpha, "RMSprop squared-gradient momentum (MinAtar: 0.95)");
-  ps.add("rmsprop_eps", &rmsprop_eps, "RMSprop eps, outside the sqrt as in torch (MinAtar: 0.01)");
+  ps.add("optimizer", &optimizer, "rmsprop (centred, torch semantics; Nature DQN, MinAtar dqn.py) or adam (SB3)");
+  ps.add("lr", &lr, "learning rate (Nature DQN, MinAtar: 2.5e-4; Zoo CartPole: 2.3e-3)");
+  ps.add("adam_eps", &adam_eps, "Adam epsilon (torch default 1e-8)");
+  ps.add("rmsprop_alpha", &rmsprop_alpha, "RMSprop squared-gradient momentum (Nature DQN, MinAtar: 0.95)");
+  ps.add("rmsprop_eps", &rmsprop_eps, "RMSprop eps, outside the sqrt as in torch (Nature DQN min squared gradient, inside its sqrt; MinAtar: 0.01)");
   ps.add("rmsprop_momentum", &rmsprop_momentum, "RMSprop gradient momentum (MinAtar dqn.py 3f078e51: 0.95)");
-  ps.add("rmsprop_centered", &rmsprop_centered, "centred RMSprop (MinAtar: true)");
-  ps.add("max_grad_norm", &max_grad_norm, "global gradient-norm clip, 0 = off (paper, MinAtar: off; SB3: 10)");
-  ps.add("gamma", &gamma, "discount (paper A.1, MinAtar, Zoo: 0.99)");
-  ps.add("smooth_l1_beta", &smooth_l1_beta, "smooth-L1 loss threshold beta (paper A.1, MinAtar, SB3: torch smooth_l1_loss default 1)");
-  ps.add("batch_size", &batch_size, "minibatch size (paper A.1, MinAtar: 32; Zoo CartPole: 64)");
-  ps.add("buffer_size", &buffer_size, "replay capacity (paper A.1: 200000; MinAtar, Zoo: 100000); scaled by budget_scale");
+  ps.add("rmsprop_centered", &rmsprop_centered, "centred RMSprop (Nature DQN, MinAtar: true)");
+  ps.add("max_grad_norm", &max_grad_norm, "global gradient-norm clip, 0 = off (Nature DQN, MinAtar: off; SB3: 10)");
+  ps.add("gamma", &gamma, "discount (Nature DQN, MinAtar, Zoo: 0.99)");
+  ps.add("smooth_l1_beta", &smooth_l1_beta, "smooth-L1 loss threshold beta (Nature DQN's error clipping to [-1, 1], MinAtar, SB3: 1)");
+  ps.add("batch_size", &batch_size, "minibatch size (Nature DQN, MinAtar: 32; Zoo CartPole: 64)");
+  ps.add("buffer_size", &buffer_size, "replay capacity (Nature DQN: 1000000; MinAtar, Zoo: 100000); scaled by budget_scale");
   ps.add("learning_starts", &learning_starts,
-         "first update once this many transitions are stored (paper A.1: 500; MinAtar: 5000; Zoo: 1000); scaled");
+         "first update once this many transitions are stored (Nature DQN: 50000; MinAtar: 5000; Zoo: 1000); scaled");
   ps.add("random_start_steps", &random_start_steps,
-         "uniformly random actions for the first N env steps (paper: 0; MinAtar: 5000; Zoo/SB3: 1000); scaled");
-  ps.add("train_every", &train_every, "env steps between training rounds (paper A.1: 4; MinAtar: 1; Zoo: 256)");
-  ps.add("gradient_steps", &gradient_steps, "minibatch updates per training round (paper, MinAtar: 1; Zoo: 128)");
+         "uniformly random actions for the first N env steps (Nature DQN: 0, its epsilon is 1 until learning starts; MinAtar: 5000; Zoo/SB3: 1000); scaled");
+  ps.add("train_every", &train_every, "env steps between training rounds (Nature DQN: 4; MinAtar: 1; Zoo: 256)");
+  ps.add("gradient_steps", &gradient_steps, "minibatch updates per training round (Nature DQN, MinAtar: 1; Zoo: 128)");
   ps.add("target_update_every", &target_update_every,
-         "env steps between hard target copies (paper A.1: 10000; MinAtar: 1000; Zoo: 10); scaled");
+         "env steps between hard target copies (Nature DQN code: 10000 agent steps; MinAtar: 1000; Zoo: 10); scaled");
   ps.add("eps_start", &eps_start, "initial exploration epsilon (all sources: 1.0)");
-  ps.add("eps_end", &eps_end, "final exploration epsilon (paper, MinAtar: 0.1; Zoo CartPole: 0.04)");
-  ps.add("eps_decay_start", &eps_decay_start, "env step where the linear decay begins (MinAtar: 5000, else 0); scaled");
+  ps.add("eps_end", &eps_end, "final exploration epsilon (Nature DQN, MinAtar: 0.1; Zoo CartPole: 0.04)");
+  ps.add("eps_decay_start", &eps_decay_start, "env step where the linear decay begins (Nature DQN: 50000, its learn_start; MinAtar: 5000; Zoo: 0); scaled");
   ps.add("eps_decay_steps", &eps_decay_steps,
-         "env steps of the linear decay (paper A.1: 1e6; MinAtar: 1e5; Zoo: 0.16 x 5e4 = 8000); scaled");
-  ps.add("eval_epsilon", &eval_epsilon, "epsilon of evaluation episodes (paper A.1: greedy = 0)");
+         "env steps of the linear decay (Nature DQN: 1e6; MinAtar: 1e5; Zoo: 0.16 x 5e4 = 8000); scaled");
+  ps.add("eval_epsilon", &eval_epsilon, "epsilon of evaluation episodes (Nature DQN: 0.05; SB3's deterministic evaluation: 0)");
   ps.add("heldout_states", &heldout_states,
-         "the first N observed states, kept for the mean max-Q diagnostic at each evaluation (paper Fig. 4b)");
+         "the first N observed states, kept for the mean max-Q diagnostic at each evaluation (Nature DQN Fig. 2, held-out states)");
   ps.add("budget_scale", &budget_scale,
          "multiplies buffer_size, learning_starts, random_start_steps, eps_decay_start, eps_decay_steps, "
          "target_update_every (for short runs); 1 = the source's schedule");
@@ -98,7 +98,7 @@ DqnSettings DqnSettings::scaled() const {
   return s;
 }
 
-DqnSettings paper_dqn_settings() { return DqnSettings{}; }
+DqnSettings nature_dqn_settings() { return DqnSettings{}; }
 
 DqnSettings minatar_dqn_settings() {
   DqnSettings s;
@@ -121,6 +121,7 @@ DqnSettings minatar_dqn_settings() {
   s.eps_end = 0.1;
   s.eps_decay_start = 5000;      // epsilon decays over t - REPLAY_START_SIZE
   s.eps_decay_steps = 100000;    // FIRST_N_FRAMES
+  s.eval_epsilon = 0.0;          // dqn.py has no evaluation episodes; ours are greedy
   return s;
 }
 
@@ -141,6 +142,7 @@ DqnSettings zoo_cartpole_dqn_settings() {
   s.eps_end = 0.04;
   s.eps_decay_start = 0;
   s.eps_decay_steps = 8000;  // exploration_fraction 0.16 x n_timesteps 5e4
+  s.eval_epsilon = 0.0;      // the Zoo evaluates deterministically: greedy
   return s;
 }
 

@@ -1,11 +1,11 @@
 #pragma once
 // The Q-network of the DQN family: a Sequential trunk whose last Linear layer is the head.
 //   plain:   head = Q (nA rows);
-//   dueling: head = [V; A] (1 + nA rows: "fc2 divided into a state value layer and an advantage
-//            layer", D3QN paper A.1) aggregated by nn::dueling_forward (mean-subtracted, eq. 3),
+//   dueling: head = [V; A] (1 + nA rows: the last FC layer split into a state-value and an
+//            advantage stream) aggregated by nn::dueling_forward (mean-subtracted, Wang et al. 2016),
 //            the same function the analytic dueling check uses.
 // Image observations (shape C,H,W) get the MinAtar network (one conv, then the hidden FC layers);
-// vector observations an MLP. Hidden activations are ReLU (paper A.1, MinAtar, SB3).
+// vector observations an MLP. Hidden activations are ReLU (Nature DQN, MinAtar, SB3).
 #include <vector>
 
 #include "core/rng.hpp"

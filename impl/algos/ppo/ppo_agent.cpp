@@ -198,8 +198,6 @@ void register_ppo_algos(std::vector<AlgoEntry>& registry) {
       "PPO, community MuJoCo defaults (Stable-Baselines3 / OpenAI Baselines: 64-64 tanh, obs+reward normalisation; "
       "the EAC replication's baseline)",
       algos::ppo_sb3_defaults());
-  add("ppo-course", "PPO, the D3QN/PPO/SAC course project's Appendix A.2 (256-256 tanh, gamma 0.95, entropy 0.1)",
-      algos::ppo_course_defaults());
 }
 
 }  // namespace rlrepro

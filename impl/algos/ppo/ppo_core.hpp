@@ -2,8 +2,8 @@
 // The PPO networks and the loss of one minibatch, templated on the scalar so the tests can check the
 // gradient in double. Policy: an MLP obs -> mean (Box, with one state-independent log-std parameter
 // per action dimension) or obs -> logits (Discrete). Value: a separate MLP obs -> V. The loss is
-// Stable-Baselines3's (ppo.py), which for the course project's settings (separate MSE critic loss,
-// no gradient clipping) is the same update because Adam acts element by element:
+// Stable-Baselines3's (ppo.py), which for settings with a separate MSE critic loss (vf_coef 1)
+// and no gradient clipping is the same update because Adam acts element by element:
 //   A     = (A - mean A) / (std A + 1e-8)       per minibatch, unbiased std, when normalize_advantage
 //   r     = exp(log pi(a|s) - log pi_old(a|s))
 //   L_pi  = -mean min(r A, clip(r, 1-eps, 1+eps) A)

@@ -7,21 +7,21 @@
 namespace rlrepro::algos {
 
 void PpoSettings::bind(ParamSet& ps) {
-  ps.add("hidden", &hidden, "hidden sizes of the policy and of the value MLP (Schulman et al. 2017 Sec. 6.1, SB3: 64,64; ppo-course: 256,256)");
+  ps.add("hidden", &hidden, "hidden sizes of the policy and of the value MLP (Schulman et al. 2017 Sec. 6.1, SB3: 64,64)");
   ps.add("activation", &activation, "hidden activation, tanh or relu (Schulman et al. 2017 Sec. 6.1, SB3: tanh)");
-  ps.add("init", &init, "orthogonal (Baselines/SB3 gains sqrt2, 0.01, 1) or pytorch (nn.Linear default; ppo-course)");
+  ps.add("init", &init, "orthogonal (Baselines/SB3 gains sqrt2, 0.01, 1) or pytorch (nn.Linear default)");
   ps.add("log_std_init", &log_std_init, "initial state-independent log-std (Baselines ppo2, SB3: 0)");
   ps.add("n_steps", &n_steps, "env steps per rollout before each update (Schulman et al. 2017 Table 3, SB3: 2048)");
   ps.add("n_epochs", &n_epochs, "passes over the rollout per update (Schulman et al. 2017 Table 3, SB3: 10)");
   ps.add("batch_size", &batch_size, "minibatch size (Schulman et al. 2017 Table 3, SB3: 64)");
   ps.add("lr", &lr, "Adam learning rate, constant (Schulman et al. 2017 Table 3, SB3: 3e-4; Baselines anneals it to 0)");
   ps.add("adam_eps", &adam_eps, "Adam epsilon (SB3 ActorCriticPolicy: 1e-5; torch default 1e-8)");
-  ps.add("gamma", &gamma, "discount (Schulman et al. 2017 Table 3, SB3: 0.99; ppo-course: 0.95)");
+  ps.add("gamma", &gamma, "discount (Schulman et al. 2017 Table 3, SB3: 0.99)");
   ps.add("gae_lambda", &gae_lambda, "GAE lambda (Schulman et al. 2017 Table 3, SB3: 0.95)");
   ps.add("clip_range", &clip_range, "surrogate clipping epsilon (Schulman et al. 2017 Sec. 6.2, SB3: 0.2)");
   ps.add("clip_range_vf", &clip_range_vf, "value clipping around the old value; 0 = off (SB3 default: off)");
-  ps.add("ent_coef", &ent_coef, "entropy bonus coefficient (Schulman et al. 2017 Sec. 6.1, SB3: 0; ppo-course: 0.1)");
-  ps.add("vf_coef", &vf_coef, "value-loss coefficient in the joint loss (Baselines ppo2, SB3: 0.5; ppo-course: 1, a separate MSE loss)");
+  ps.add("ent_coef", &ent_coef, "entropy bonus coefficient (Schulman et al. 2017 Sec. 6.1, SB3: 0)");
+  ps.add("vf_coef", &vf_coef, "value-loss coefficient in the joint loss (Baselines ppo2, SB3: 0.5; 1 with separate networks = a separate MSE loss)");
   ps.add("max_grad_norm", &max_grad_norm, "global gradient-norm clip over all parameters; 0 = off (SB3: 0.5)");
   ps.add("normalize_advantage", &normalize_advantage, "per-minibatch advantage normalisation (SB3: true)");
   ps.add("normalize_obs", &normalize_obs, "running mean/var observation normalisation (Zoo/Baselines MuJoCo: true)");
@@ -59,21 +59,5 @@ void PpoSettings::validate() const {
 }
 
 PpoSettings ppo_sb3_defaults() { return PpoSettings{}; }
-
-PpoSettings ppo_course_defaults() {
-  PpoSettings s;
-  s.hidden = {256, 256};
-  s.init = "pytorch";
-  s.adam_eps = 1e-8;
-  s.gamma = 0.95;
-  s.ent_coef = 0.1;
-  s.vf_coef = 1.0;
-  s.max_grad_norm = 0.0;
-  s.normalize_obs = false;
-  s.normalize_reward = false;
-  // Advantage normalisation is kept: the appendix is silent, and it is what the PPO authors'
-  // implementation (Baselines) and every common PyTorch port do.
-  return s;
-}
 
 }  // namespace rlrepro::algos

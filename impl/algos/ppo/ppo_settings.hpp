@@ -1,20 +1,15 @@
 #pragma once
-// PPO's hyperparameters and its two named configurations.
-//
-//  ppo         the community default the EAC replication used (OpenAI Baselines ppo2 "mujoco" /
-//              Stable-Baselines3 PPO defaults, SB3 v1.8+): separate 64-64 Tanh policy and value MLPs,
-//              orthogonal init (gains sqrt(2) hidden, 0.01 policy head, 1 value head), log-std 0,
-//              2048 steps, 10 epochs, minibatch 64, Adam lr 3e-4 eps 1e-5, gamma 0.99, lambda 0.95,
-//              clip 0.2, no value clipping (SB3 clip_range_vf=None), vf_coef 0.5, ent_coef 0,
-//              per-minibatch advantage normalisation, global gradient clipping 0.5, and the RL Zoo /
-//              Baselines run_mujoco VecNormalize (observations AND rewards: running mean/var, clip 10).
-//  ppo-course  the D3QN/PPO/SAC course project's Appendix A.2: 256-256 Tanh, state-independent
-//              log-std (zeros), 2048 steps, 10 epochs, minibatch 64, lr 3e-4, gamma 0.95, lambda 0.95,
-//              clip 0.2, entropy coefficient 0.1, MSE critic loss; PyTorch default init and Adam eps
-//              1e-8 (its code shows plain nn.Linear and torch's Adam); no normalisation and no gradient
-//              clipping (the appendix mentions neither).
-// `ppo` is the default name because it is the configuration meant for MuJoCo and the one whose
-// results the literature (and three of the four papers' baselines) can be compared with.
+// PPO's hyperparameters. The defaults (registry name `ppo`) are the community MuJoCo configuration
+// of the PPO authors' OpenAI Baselines ppo2 "mujoco" and Stable-Baselines3 PPO (SB3 v1.8+), which
+// the EAC replication used: separate 64-64 Tanh policy and value MLPs, orthogonal init (gains
+// sqrt(2) hidden, 0.01 policy head, 1 value head), log-std 0, 2048 steps, 10 epochs, minibatch 64,
+// Adam lr 3e-4 eps 1e-5, gamma 0.99, lambda 0.95, clip 0.2 (Schulman et al. 2017, Table 3), no
+// value clipping (SB3 clip_range_vf=None), vf_coef 0.5, ent_coef 0, per-minibatch advantage
+// normalisation, global gradient clipping 0.5, and the RL Zoo / Baselines run_mujoco VecNormalize
+// (observations AND rewards: running mean/var, clip 10). It is the configuration whose results the
+// literature, and three of the four papers' baselines, can be compared with. A paper's own PPO (the
+// D3QN/PPO/SAC study's 256-256, gamma 0.95, entropy 0.1, PyTorch init, no normalisation, for one)
+// is a group in its reference/*.toml that sets every value it changes.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +47,5 @@ struct PpoSettings {
 };
 
 PpoSettings ppo_sb3_defaults();
-PpoSettings ppo_course_defaults();
 
 }  // namespace rlrepro::algos

@@ -1,9 +1,9 @@
 #pragma once
 // SAC as an Agent of the training loop: float32 networks (SacCore<float>), uniform or prioritized
 // replay, actions in the env's box through ActionScaling. Registered as
-//   sac      v2, twin Q, automatic temperature (the course project's main curves "sac+tune")
+//   sac      v2, twin Q, automatic temperature (Haarnoja et al. 2018b)
 //   sac-v1   v1 (V + target V), fixed alpha 0.2 (Haarnoja et al. 2018a tunes no temperature)
-//   sac-per  v2 with prioritized replay ("sac+tune+per")
+//   sac-per  v2 with prioritized replay (Schaul et al. 2016, proportional)
 // Every key stays settable with --set; the presets only change defaults.
 #include <memory>
 #include <string>

@@ -28,11 +28,11 @@ void SacSettings::bind(ParamSet& ps) {
                 "alpha (alpha * E[-logp - H0], softlearning since 2020) or log_alpha (log(alpha) in its place: softlearning 2018-2020, SB3)");
   ps.add("log_std_min", &log_std_min, "log-std clamp, lower (Haarnoja's code: -20)");
   ps.add("log_std_max", &log_std_max, "log-std clamp, upper (Haarnoja's code: 2)");
-  ps.add("per", &per, "prioritized replay (course project Sec. 4.2)");
-  ps.add("per_alpha", &per_alpha, "PER sampling exponent beta_1 (course project: 0.6)");
-  ps.add("per_beta0", &per_beta0, "PER importance exponent beta_2 at step 0 (course project: 0.4)");
-  ps.add("per_beta_increment", &per_beta_increment, "beta_2 increase per env step (course project: 0.001)");
-  ps.add("per_beta_max", &per_beta_max, "beta_2 cap (course project: 1.0)");
+  ps.add("per", &per, "prioritized replay (Schaul et al. 2016, proportional variant)");
+  ps.add("per_alpha", &per_alpha, "PER sampling exponent (Schaul et al. 2016 proportional: alpha 0.6)");
+  ps.add("per_beta0", &per_beta0, "PER importance-sampling exponent at step 0 (Schaul et al. 2016 proportional: beta 0.4)");
+  ps.add("per_beta_increment", &per_beta_increment, "importance exponent increase per env step (default 0.001; Schaul et al. reach 1 at the end of training: (1 - beta0) / steps)");
+  ps.add("per_beta_max", &per_beta_max, "importance exponent cap (Schaul et al.: 1)");
   ps.add("per_epsilon", &per_epsilon, "added to |TD error| so no priority is zero (Schaul et al.: small constant)");
   ps.add_choice("per_td_target", &per_td_target, {{PerTdTarget::PerCritic, "per_critic"}, {PerTdTarget::Min, "min"}},
                 "per_critic (eq. 23: each critic against its own target Q) or min (against the training target)");

@@ -4,8 +4,10 @@
 // 256-256 ReLU, Adam lr 3e-4, gamma 0.99, batch 256, buffer 1e6, tau 0.005 every update, one batch
 // per env step after 10,000 uniformly random steps (softlearning's 10 episodes of a 1000-step task),
 // the temperature tuned from 1 towards the target entropy -|A|, log-std clamped to [-20, 2] (the
-// 2018 code), and alpha 0.2 when fixed (2018a's reward scale 5). The prioritized-replay settings
-// are the D3QN/PPO/SAC course project's (beta_1 0.6, beta_2 0.4 + 0.001 per env step up to 1).
+// 2018 code), and alpha 0.2 when fixed (2018a's reward scale 5). The prioritized-replay exponents
+// are Schaul et al. (2016)'s proportional variant (alpha 0.6, beta 0.4 annealed to 1); the anneal
+// is a fixed increment per env step (default 0.001), since the authors' "to 1 by the end of
+// training" depends on the run's length: set (1 - 0.4) / steps for theirs.
 #include <cstdint>
 #include <string>
 #include <vector>
