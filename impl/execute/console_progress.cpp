@@ -39,10 +39,14 @@ void ConsoleProgress::started(size_t job) {
 
 void ConsoleProgress::finished(size_t job, const JobOutcome& outcome) {
   running_.erase(job);
-  done_.insert(job);
-  estimated_done_ += jobs_[job].estimated_s;
-  measured_done_ += outcome.wall_s;
-  if (outcome.status != "complete") ++failures_;
+  done_.insert(job);  // it will not run again in this invocation, whatever its status
+  if (outcome.status == "interrupted") {
+    ++interrupted_;
+  } else {
+    estimated_done_ += jobs_[job].estimated_s;
+    measured_done_ += outcome.wall_s;
+    if (outcome.status != "complete") ++failures_;
+  }
   out_ << "[replicate] " << outcome.status << " " << jobs_[job].label << " in " << format_duration(outcome.wall_s);
   if (!outcome.message.empty() && outcome.status != "complete") out_ << ": " << outcome.message;
   out_ << "\n";
@@ -56,8 +60,9 @@ void ConsoleProgress::heartbeat() {
 void ConsoleProgress::summary_line() {
   last_summary_ = clock::now();
   const size_t total = jobs_.size() + already_complete_;
-  out_ << "[replicate] " << done_.size() + already_complete_ << "/" << total << " runs done";
+  out_ << "[replicate] " << done_.size() - interrupted_ + already_complete_ << "/" << total << " runs done";
   if (failures_) out_ << " (" << failures_ << " failed)";
+  if (interrupted_) out_ << "; " << interrupted_ << " stopped with a checkpoint (a rerun resumes them)";
   if (!running_.empty()) {
     out_ << "; running:";
     for (size_t i : running_) out_ << " [" << jobs_[i].label << "]";

@@ -2,6 +2,9 @@
 // Progress of a grid on a terminal or a log: a line when a run starts or ends, and every
 // `interval_s` a summary with runs done/total, the runs in flight and an ETA. The ETA scales the
 // cost model's estimates by the ratio of measured to estimated time of the runs finished so far.
+// A run stopped on request ("interrupted": its checkpoint is written, a rerun resumes it) is
+// neither done nor failed, and its partial time does not enter the ETA's ratio; the summary counts
+// it apart.
 #include <chrono>
 #include <ostream>
 #include <set>
@@ -22,6 +25,7 @@ class ConsoleProgress : public ExecutionObserver {
 
   double eta_seconds() const;
   int failures() const { return failures_; }
+  int interrupted() const { return interrupted_; }
 
  private:
   void summary_line();
@@ -34,7 +38,7 @@ class ConsoleProgress : public ExecutionObserver {
   std::set<size_t> running_, done_;
   std::vector<clock::time_point> start_;
   double estimated_done_ = 0.0, measured_done_ = 0.0;
-  int failures_ = 0;
+  int failures_ = 0, interrupted_ = 0;
   clock::time_point t0_, last_summary_;
 };
 

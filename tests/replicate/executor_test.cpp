@@ -170,6 +170,24 @@ TEST(Executor, ProgressEtaScalesEstimatesByMeasuredTime) {
   EXPECT_NE(sink.str().find("1/3 runs done"), std::string::npos) << sink.str();
 }
 
+TEST(Executor, ProgressCountsARunStoppedWithItsCheckpointApartFromDoneAndFailed) {
+  std::vector<rp::RunJob> jobs = {job("/r", 0), job("/r", 1), job("/r", 2)};
+  for (auto& j : jobs) j.estimated_s = 10.0;
+  std::ostringstream sink;
+  rp::ConsoleProgress p(jobs, 1, 0, sink, 1e9);
+  p.started(0);
+  p.finished(0, {"complete", "", 10.0});
+  p.started(1);
+  p.finished(1, {"interrupted", "stopped on request after writing its checkpoint; rerun to resume it", 3.0});
+  EXPECT_EQ(p.failures(), 0);
+  EXPECT_EQ(p.interrupted(), 1);
+  const std::string last = sink.str().substr(sink.str().rfind("[replicate] "));
+  EXPECT_NE(last.find("1/3 runs done; 1 stopped with a checkpoint"), std::string::npos) << last;
+  EXPECT_EQ(last.find("failed"), std::string::npos) << last;
+  // The interrupted run's 3 s of a 10 s estimate do not shrink the ETA of the one left.
+  EXPECT_NEAR(p.eta_seconds(), 10.0, 1e-9);
+}
+
 TEST(Engine, SourceDirectoryFromTheEnvironmentFirst) {
   const fs::path fake = rlrepro::testing::fresh_temp_dir("rlrepro_src");
   fs::create_directories(fake / "reference");
