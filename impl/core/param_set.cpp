@@ -76,6 +76,11 @@ void ParamSet::add(const std::string& key, Target target, std::string doc) {
   entries_.push_back({key, target, std::move(doc)});
 }
 
+void ParamSet::add_later(const std::string& key, Target target, std::string doc, nlohmann::json neutral) {
+  add(key, target, std::move(doc));
+  entries_.back().omitted_at = std::move(neutral);
+}
+
 const ParamSet::Entry& ParamSet::find(const std::string& key) const {
   for (const auto& e : entries_)
     if (e.key == key) return e;
@@ -233,14 +238,18 @@ void ParamSet::apply_toml_file(const std::filesystem::path& path) {
 
 nlohmann::json ParamSet::to_json() const {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& e : entries_)
+  for (const auto& e : entries_) {
+    nlohmann::json value;
     std::visit(
         [&](auto* p) {
           using T = std::remove_pointer_t<decltype(p)>;
-          if constexpr (std::is_same_v<T, ParamChoice>) j[e.key] = p->names.at(static_cast<size_t>(p->get()));
-          else j[e.key] = *p;
+          if constexpr (std::is_same_v<T, ParamChoice>) value = p->names.at(static_cast<size_t>(p->get()));
+          else value = *p;
         },
         e.target);
+    if (e.omitted_at && value == *e.omitted_at) continue;
+    j[e.key] = std::move(value);
+  }
   return j;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -32,6 +33,12 @@ class ParamSet {
   explicit ParamSet(std::string owner = "config") : owner_(std::move(owner)) {}
 
   void add(const std::string& key, Target target, std::string doc);
+  // A key added after runs were archived under the hashes of the keys before it. to_json leaves it
+  // out while it holds `neutral`, the value that computes exactly what runs did before the key
+  // existed, so those runs keep their hashes (spec_hash.hpp) and their config.json files still
+  // resume; any other value is written, and so hashed, as usual. `neutral` is given here, not read
+  // from the field: a later change of the field's default makes the key appear in every identity.
+  void add_later(const std::string& key, Target target, std::string doc, nlohmann::json neutral);
   // An enum field and the name of each of its values: {{E::A, "a"}, {E::B, "b"}}.
   template <typename E>
   void add_choice(const std::string& key, E* field, std::vector<std::pair<E, std::string>> values, std::string doc) {
@@ -67,6 +74,7 @@ class ParamSet {
     std::string key;
     Target target;
     std::string doc;
+    std::optional<nlohmann::json> omitted_at;  // add_later's neutral value
   };
   const Entry& find(const std::string& key) const;
   std::string owner_;

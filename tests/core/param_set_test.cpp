@@ -131,5 +131,30 @@ TEST(ParamSet, AChoiceParsesIntoItsEnumAndIsWrittenByName) {
   EXPECT_EQ(mode, Mode::Fast);
 }
 
+// A key added later is absent from to_json (and so from a run's hash) while it holds its neutral
+// value, present otherwise, and a document without it leaves the neutral value in place.
+TEST(ParamSet, AKeyAddedLaterIsWrittenOnlyAwayFromItsNeutralValue) {
+  Hyper h;
+  bool sample_eval = false;
+  ParamSet p = bind(h);
+  const nlohmann::json before = p.to_json();  // the identity of a run made before the key existed
+  p.add_later("sample_eval", &sample_eval, "evaluate by sampling", false);
+  EXPECT_EQ(p.to_json(), before);
+  EXPECT_TRUE(p.has("sample_eval"));
+  p.set_assignment("sample_eval=true");
+  EXPECT_EQ(p.to_json().at("sample_eval"), true);
+  EXPECT_EQ(p.to_json().size(), before.size() + 1);
+  p.set_assignment("sample_eval=false");
+  EXPECT_EQ(p.to_json(), before);
+  // An old run's config.json does not name the key: a fresh set rebuilt from it keeps the neutral value.
+  Hyper h2;
+  bool sample_eval2 = false;
+  ParamSet q = bind(h2);
+  q.add_later("sample_eval", &sample_eval2, "evaluate by sampling", false);
+  q.apply_json(before, "config.json");
+  EXPECT_FALSE(sample_eval2);
+  EXPECT_EQ(q.to_json(), before);
+}
+
 }  // namespace
 }  // namespace rlrepro

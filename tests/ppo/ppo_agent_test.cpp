@@ -5,8 +5,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <span>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -130,10 +132,27 @@ void expect_resume_identical(const std::string& env_name) {
 TEST(PpoAgent, CheckpointMidRolloutResumesBitIdenticallyBox) { expect_resume_identical("Pendulum-v1"); }
 TEST(PpoAgent, CheckpointMidRolloutResumesBitIdenticallyDiscrete) { expect_resume_identical("CartPole-v1"); }
 
-TEST(PpoAgent, TrainerResumeMidRolloutGivesTheSameCurve) {
+// Trains `spec` whole and again stopped at the checkpoint at step 600 and resumed; returns both curves.
+std::pair<std::string, std::string> full_and_resumed_curves(const TrainSpec& spec, const std::string& tag) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / ("rlrepro_ppo_test_" + std::to_string(::getpid()));
+  const fs::path root = fs::temp_directory_path() / ("rlrepro_ppo_test_" + std::to_string(::getpid()) + tag);
   fs::remove_all(root);
+  TrainOptions quiet;
+  quiet.progress = ProgressMode::Quiet;
+  const TrainResult full = train(spec, root / "full", quiet);
+  EXPECT_EQ(full.status, "complete") << full.message;
+  TrainOptions stop = quiet;
+  stop.stop_after_checkpoint_at = 600;
+  EXPECT_EQ(train(spec, root / "cut", stop).status, "interrupted");
+  TrainOptions resume = quiet;
+  resume.resume = true;
+  EXPECT_EQ(train(spec, root / "cut", resume).status, "complete");
+  std::pair<std::string, std::string> curves{read_file(root / "full" / "curve.csv"), read_file(root / "cut" / "curve.csv")};
+  fs::remove_all(root);
+  return curves;
+}
+
+TrainSpec resume_spec() {
   TrainSpec spec;
   spec.algo = "ppo";
   spec.env = "Pendulum-v1";
@@ -143,18 +162,73 @@ TEST(PpoAgent, TrainerResumeMidRolloutGivesTheSameCurve) {
   spec.eval_episodes = 1;
   spec.checkpoint_every = 300;  // mid-rollout (n_steps 256) and mid-episode (200 steps)
   spec.overrides = {"n_steps=256", "batch_size=64", "n_epochs=2"};
-  TrainOptions quiet;
-  quiet.progress = ProgressMode::Quiet;
-  const TrainResult full = train(spec, root / "full", quiet);
-  ASSERT_EQ(full.status, "complete") << full.message;
-  TrainOptions stop = quiet;
-  stop.stop_after_checkpoint_at = 600;
-  ASSERT_EQ(train(spec, root / "cut", stop).status, "interrupted");
-  TrainOptions resume = quiet;
-  resume.resume = true;
-  ASSERT_EQ(train(spec, root / "cut", resume).status, "complete");
-  EXPECT_EQ(read_file(root / "full" / "curve.csv"), read_file(root / "cut" / "curve.csv"));
-  fs::remove_all(root);
+  return spec;
+}
+
+TEST(PpoAgent, TrainerResumeMidRolloutGivesTheSameCurve) {
+  const auto [full, resumed] = full_and_resumed_curves(resume_spec(), "mean");
+  EXPECT_EQ(full, resumed);
+}
+
+// Sampled evaluation draws from its own checkpointed stream: a resumed run evaluates the same
+// samples, and training (its losses, hence every later parameter) is that of the mean-action run.
+TEST(PpoAgent, SampledEvaluationResumesBitIdenticallyAndLeavesTrainingAsItWas) {
+  TrainSpec sampled = resume_spec();
+  sampled.overrides.push_back("eval_sample=true");
+  const auto [full, resumed] = full_and_resumed_curves(sampled, "sampled");
+  EXPECT_EQ(full, resumed);
+  const auto [mean_curve, unused] = full_and_resumed_curves(resume_spec(), "mean2");
+  const auto column = [](const std::string& csv, const std::string& name) {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+    const size_t at = static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    EXPECT_LT(at, header.size()) << "no column " << name << " in " << line;
+    std::vector<std::string> values;
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::string c;
+      for (size_t i = 0; i <= at && std::getline(ls, c, ','); ++i) {}
+      values.push_back(c);
+    }
+    return values;
+  };
+  EXPECT_EQ(column(full, "loss"), column(mean_curve, "loss"));
+  EXPECT_EQ(column(full, "policy_loss"), column(mean_curve, "policy_loss"));
+  EXPECT_NE(column(full, "eval_return_mean"), column(mean_curve, "eval_return_mean"));
+}
+
+// The sampled evaluation action is a draw from the policy: at a fixed observation its mean is the
+// mean action and its variance exp(2 log_std) = 1 (log_std_init 0), within 5 standard errors over
+// 4000 draws (the box [-10, 10] clips none in practice).
+TEST(PpoAgent, SampledEvaluationDrawsFromThePolicy) {
+  PpoSettings s = small_settings();
+  PpoSettings sampled = s;
+  sampled.eval_sample = true;
+  PpoAgent mean_agent(s, box(3, -1, 1), box(2, -10, 10), 7);
+  PpoAgent sample_agent(sampled, box(3, -1, 1), box(2, -10, 10), 7);
+  const Vec obs = (Vec(3) << 0.3, -0.2, 0.5).finished();
+  Vec mean_action, a;
+  mean_agent.act(obs, mean_action, false);
+  const int n = 4000;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) {
+    sample_agent.act(obs, a, false);
+    sum += a;
+    sq += a.cwiseProduct(a);
+  }
+  const Eigen::Vector2d m = sum / n;
+  const Eigen::Vector2d var = (sq - n * m.cwiseProduct(m)) / (n - 1);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_NEAR(m[d], mean_action[d], 5.0 / std::sqrt(double(n))) << "dimension " << d;
+    EXPECT_NEAR(var[d], 1.0, 5.0 * std::sqrt(2.0 / (n - 1))) << "dimension " << d;
+  }
+  // The mean-action agent's evaluation is the same action every time.
+  mean_agent.act(obs, a, false);
+  EXPECT_EQ(a, mean_action);
 }
 
 TEST(PpoAgent, ObserveWithoutActIsAnError) {

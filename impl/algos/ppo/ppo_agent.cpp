@@ -27,7 +27,7 @@ double variance(const nn::Vec<float>& a, const nn::Vec<float>* b) {
 
 PpoAgent::PpoAgent(const PpoSettings& s, const Space& obs_space, const Space& act_space, uint64_t seed)
     : s_(s), act_space_(act_space), obs_dim_(obs_space.flat_dim()), init_rng_(seed, 1), act_rng_(seed, 2),
-      shuffle_rng_(seed, 3),
+      shuffle_rng_(seed, 3), eval_rng_(seed, 4),
       core_(s, obs_dim_, act_space.is_discrete() ? 1 : act_space.flat_dim(), act_space.is_discrete() ? act_space.n : 0,
             s.batch_size, init_rng_),
       rollout_(s.n_steps, obs_dim_, core_.action_rows()), obs_rms_(obs_dim_),
@@ -60,6 +60,9 @@ void PpoAgent::act(const Vec& obs, Vec& action, bool explore) {
     pending_obs_ = obs1_;
     pending_action_ = action1_;
     pending_ = true;
+  } else if (s_.eval_sample) {
+    float logp = 0, value = 0;  // not kept: an evaluation action is never observed
+    core_.sample(as_column(obs1_), eval_rng_, action1_, logp, value);
   } else {
     core_.deterministic(as_column(obs1_), action1_);
   }
@@ -155,6 +158,8 @@ void PpoAgent::save(ArchiveWriter& w) const {
   put_rng_state(w, "agent.rng.init", init_rng_.state());
   put_rng_state(w, "agent.rng.act", act_rng_.state());
   put_rng_state(w, "agent.rng.shuffle", shuffle_rng_.state());
+  // Only when used, so a mean-action run's checkpoint holds exactly the keys it always held.
+  if (s_.eval_sample) put_rng_state(w, "agent.rng.eval", eval_rng_.state());
   w.put_i64("agent.ppo.pending", pending_ ? 1 : 0);
   w.put_array("agent.ppo.pending_obs", pending_obs_.data(), {static_cast<int64_t>(pending_obs_.size())});
   w.put_array("agent.ppo.pending_action", pending_action_.data(), {static_cast<int64_t>(pending_action_.size())});
@@ -171,6 +176,7 @@ void PpoAgent::load(const ArchiveReader& r) {
   init_rng_.set_state(get_rng_state(r, "agent.rng.init"));
   act_rng_.set_state(get_rng_state(r, "agent.rng.act"));
   shuffle_rng_.set_state(get_rng_state(r, "agent.rng.shuffle"));
+  if (s_.eval_sample) eval_rng_.set_state(get_rng_state(r, "agent.rng.eval"));
   pending_ = r.get_i64("agent.ppo.pending") != 0;
   r.get_array("agent.ppo.pending_obs", pending_obs_.data(), {static_cast<int64_t>(pending_obs_.size())});
   r.get_array("agent.ppo.pending_action", pending_action_.data(), {static_cast<int64_t>(pending_action_.size())});

@@ -55,6 +55,7 @@ class PpoAgent final : public Agent, public HasUpdateCost {
   Space act_space_;
   int obs_dim_;
   Rng init_rng_, act_rng_, shuffle_rng_;
+  Rng eval_rng_;  // eval_sample's draws only, so training's streams are those of a mean-action run
   PpoCore<float> core_;
   RolloutBuffer<float> rollout_;
   RunningMeanStd obs_rms_;

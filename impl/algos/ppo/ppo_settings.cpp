@@ -24,6 +24,11 @@ void PpoSettings::bind(ParamSet& ps) {
   ps.add("vf_coef", &vf_coef, "value-loss coefficient in the joint loss (Baselines ppo2, SB3: 0.5; 1 with separate networks = a separate MSE loss)");
   ps.add("max_grad_norm", &max_grad_norm, "global gradient-norm clip over all parameters; 0 = off (SB3: 0.5)");
   ps.add("normalize_advantage", &normalize_advantage, "per-minibatch advantage normalisation (SB3: true)");
+  // Added after the papers' runs were archived; false (the mean action) is what they computed.
+  ps.add_later("eval_sample", &eval_sample,
+               "evaluation episodes sample actions from the policy (nnabla-rl's PPO) instead of taking its mean "
+               "(SB3's deterministic evaluation, the default); own random stream, checkpointed",
+               false);
   ps.add("normalize_obs", &normalize_obs, "running mean/var observation normalisation (Zoo/Baselines MuJoCo: true)");
   ps.add("normalize_reward", &normalize_reward, "reward / std of the running discounted return (Zoo/Baselines MuJoCo: true)");
   ps.add("clip_obs", &clip_obs, "normalised observations clipped to +-this (VecNormalize: 10)");

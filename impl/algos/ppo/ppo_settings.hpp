@@ -36,6 +36,7 @@ struct PpoSettings {
   double vf_coef = 0.5;
   double max_grad_norm = 0.5;              // 0 = no clipping
   bool normalize_advantage = true;
+  bool eval_sample = false;                // evaluation: the mean action (SB3) or a sample (nnabla-rl)
   bool normalize_obs = true;
   bool normalize_reward = true;
   double clip_obs = 10.0;
