@@ -22,6 +22,10 @@ SacCore<T>::SacCore(const SacSettings& settings, int obs_dim, int action_dim, in
       policy_opt_(policy_.net().param_count(), optim::AdamConfig{.lr = s_.lr}),
       alpha_opt_(1, optim::AdamConfig{.lr = s_.alpha_lr}) {
   log_alpha_ = nn::Vec<T>::Constant(1, T(std::log(s_.auto_alpha ? s_.initial_alpha : std::max(s_.alpha, 1e-300))));
+  // Drawn after every network's initial weights, so the networks are those of a run that starts
+  // at initial_alpha, and only when asked, so such a run's init stream is untouched.
+  if (s_.auto_alpha && s_.initial_log_alpha_sd > 0)
+    log_alpha_(0) = T(std::log(s_.initial_alpha) + s_.initial_log_alpha_sd * init_rng.normal());
   log_alpha_grad_vec_ = nn::Vec<T>::Zero(1);
   pi_pass_ = policy_.make_pass(max_batch);
   next_pass_ = policy_.make_pass(max_batch);

@@ -23,6 +23,12 @@ void SacSettings::bind(ParamSet& ps) {
   ps.add("auto_alpha", &auto_alpha, "tune the temperature (Haarnoja et al. 2018b, Sec. 5) instead of fixing it");
   ps.add("alpha", &alpha, "fixed temperature when auto_alpha is false (Haarnoja et al. 2018a: reward scale 5, i.e. 0.2, on Hopper, HalfCheetah, Walker2d, Ant)");
   ps.add("initial_alpha", &initial_alpha, "initial temperature when tuned (softlearning / SB3: 1.0)");
+  // Added after the papers' runs were archived; 0 (the start exactly initial_alpha) is what they computed.
+  ps.add_later("initial_log_alpha_sd", &initial_log_alpha_sd,
+               "tuned temperature: draw the log of its start from N(log initial_alpha, this^2) once per run, from the "
+               "init stream after every network's weights (nnabla-rl's AdjustableTemperature: log alpha ~ N(0, 1) "
+               "when no initial value is given); 0 = start at initial_alpha (softlearning, SB3)",
+               0.0);
   ps.add("target_entropy_per_dim", &target_entropy_per_dim, "target entropy H0 = this * |A| (Haarnoja 2018b: -1)");
   ps.add_choice("alpha_loss", &alpha_loss, {{AlphaLoss::Alpha, "alpha"}, {AlphaLoss::LogAlpha, "log_alpha"}},
                 "alpha (alpha * E[-logp - H0], softlearning since 2020) or log_alpha (log(alpha) in its place: softlearning 2018-2020, SB3)");
@@ -56,6 +62,8 @@ void SacSettings::validate() const {
   if (updates_per_step < 0) bad("updates_per_step", updates_per_step, ">= 0");
   if (!(alpha >= 0) || !std::isfinite(alpha)) bad("alpha", alpha, ">= 0");
   if (!(initial_alpha > 0) || !std::isfinite(initial_alpha)) bad("initial_alpha", initial_alpha, "> 0");
+  if (!(initial_log_alpha_sd >= 0) || !std::isfinite(initial_log_alpha_sd))
+    bad("initial_log_alpha_sd", initial_log_alpha_sd, ">= 0 (0 = start at initial_alpha)");
   if (!std::isfinite(target_entropy_per_dim)) bad("target_entropy_per_dim", target_entropy_per_dim, "a finite number");
   if (!(log_std_min < log_std_max)) bad("log_std_min", log_std_min, "a value below log_std_max");
 }

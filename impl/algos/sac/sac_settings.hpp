@@ -41,6 +41,7 @@ struct SacSettings {
   bool auto_alpha = true;            // Haarnoja et al. 2018b, Sec. 5
   double alpha = 0.2;                // the fixed temperature
   double initial_alpha = 1.0;        // start of the tuned temperature (softlearning, SB3)
+  double initial_log_alpha_sd = 0.0; // > 0: log of the start drawn from N(log initial_alpha, sd^2) (nnabla-rl: 1)
   double target_entropy_per_dim = -1.0;  // H0 = this * |A| (the -|A| heuristic)
   AlphaLoss alpha_loss = AlphaLoss::Alpha;
   double log_std_min = -20.0;
