@@ -254,8 +254,7 @@ nlohmann::json ParamSet::to_json() const {
 }
 
 void ParamSet::apply_json(const nlohmann::json& values, const std::string& source) {
-  for (const auto& [key, v] : values.items()) {
-    if (!has(key)) fail(source, ": ", owner_, ": unknown parameter '", key, "'");
+  const auto apply = [&](const std::string& key, const nlohmann::json& v) {
     std::string text;
     if (v.is_array()) {
       std::vector<std::string> items;
@@ -267,7 +266,15 @@ void ParamSet::apply_json(const nlohmann::json& values, const std::string& sourc
       text = v.dump();
     }
     set(key, text);
+  };
+  for (const auto& [key, v] : values.items()) {
+    if (!has(key)) fail(source, ": ", owner_, ": unknown parameter '", key, "'");
+    apply(key, v);
   }
+  // A document written by to_json omits a key added later exactly when it held its neutral value,
+  // whatever the default is now.
+  for (const auto& e : entries_)
+    if (e.omitted_at && !values.contains(e.key)) apply(e.key, *e.omitted_at);
 }
 
 }  // namespace rlrepro

@@ -66,7 +66,8 @@ class ParamSet {
   std::vector<std::string> keys() const;
   const std::string& doc(const std::string& key) const;
   nlohmann::json to_json() const;
-  // Sets every key present in `values` (as written by to_json); used to rebuild a run's spec.
+  // Sets every key present in `values` (as written by to_json), and every add_later key it omits to
+  // that key's neutral value; used to rebuild a run's spec.
   void apply_json(const nlohmann::json& values, const std::string& source);
 
  private:

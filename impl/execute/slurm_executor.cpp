@@ -193,10 +193,14 @@ std::vector<JobOutcome> SlurmExecutor::run_all(const std::vector<RunJob>& jobs, 
     std::map<std::string, ArrayQuery> queries;
     for (const auto& t : tracked)
       if (!t.finished && !queries.count(t.array_id)) queries[t.array_id] = query_array(client_, t.array_id);
-    int pending = 0, running = 0, done = 0, failed = 0;
+    int pending = 0, running = 0, done = 0, failed = 0, stopped = 0;
+    // A task stopped on request wrote its checkpoint: a rerun resumes it, so it is no failure.
+    const auto tally = [&](const std::string& status) {
+      (status == "complete" ? done : status == "interrupted" ? stopped : failed)++;
+    };
     for (auto& t : tracked) {
       if (t.finished) {
-        (outcomes[t.job].status == "complete" ? done : failed)++;
+        tally(outcomes[t.job].status);
         continue;
       }
       const ArrayQuery& q = queries[t.array_id];
@@ -272,9 +276,10 @@ std::vector<JobOutcome> SlurmExecutor::run_all(const std::vector<RunJob>& jobs, 
       t.finished = true;
       --open;
       observer.finished(t.job, o);
-      (o.status == "complete" ? done : failed)++;
+      tally(o.status);
     }
-    const std::string counts = cat(pending, " pending, ", running, " running, ", done, " done, ", failed, " failed");
+    std::string counts = cat(pending, " pending, ", running, " running, ", done, " done, ", failed, " failed");
+    if (stopped) counts += cat(", ", stopped, " stopped with a checkpoint");
     const bool due = std::chrono::duration<double>(clock::now() - last_summary).count() >= options_.status_interval_s;
     if ((counts != last_counts && due) || open == 0) {
       std::set<std::string> ids;

@@ -146,11 +146,13 @@ TEST(ParamSet, AKeyAddedLaterIsWrittenOnlyAwayFromItsNeutralValue) {
   EXPECT_EQ(p.to_json().size(), before.size() + 1);
   p.set_assignment("sample_eval=false");
   EXPECT_EQ(p.to_json(), before);
-  // An old run's config.json does not name the key: a fresh set rebuilt from it keeps the neutral value.
+  // An old run's config.json does not name the key: a set rebuilt from it takes the neutral value,
+  // even where the default has since moved away from it.
   Hyper h2;
-  bool sample_eval2 = false;
+  bool sample_eval2 = true;  // a later default
   ParamSet q = bind(h2);
   q.add_later("sample_eval", &sample_eval2, "evaluate by sampling", false);
+  EXPECT_EQ(q.to_json().at("sample_eval"), true);
   q.apply_json(before, "config.json");
   EXPECT_FALSE(sample_eval2);
   EXPECT_EQ(q.to_json(), before);

@@ -68,6 +68,7 @@ TEST(PaperGroups, TheD3qnStudysPpoGroupResolvesToItsAppendixA2) {
   EXPECT_EQ(p.at("n_epochs"), 10);
   EXPECT_EQ(p.at("batch_size"), 64);                   // "the batch size is 64"
   EXPECT_DOUBLE_EQ(p.at("lr").get<double>(), 3e-4);    // "learning rate is set as 3e-4"
+  EXPECT_DOUBLE_EQ(p.at("adam_eps").get<double>(), 1e-8);  // "The Adam optimizer": torch's default (differs)
   EXPECT_DOUBLE_EQ(p.at("gamma").get<double>(), 0.95);  // "discounted factor gamma is set as 0.95" (differs)
   EXPECT_DOUBLE_EQ(p.at("gae_lambda").get<double>(), 0.95);  // "lambda for GAE is set as 0.95"
   EXPECT_DOUBLE_EQ(p.at("clip_range").get<double>(), 0.2);   // "clipping ratio epsilon ... 0.2"

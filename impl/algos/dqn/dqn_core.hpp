@@ -1,8 +1,9 @@
 #pragma once
 // One minibatch update of the DQN family, templated on the scalar so tests run it in double.
 //   target   y_b = r_b + gamma (1 - terminated_b) Q_target(s'_b, a*_b)
-//            a*_b = argmax_a Q_target(s'_b, a)   (DQN, eq. 1: the max of the target net)
-//            a*_b = argmax_a Q_online(s'_b, a)   (Double DQN, eq. 4: chosen online, valued by target)
+//            a*_b = argmax_a Q_target(s'_b, a)   (DQN, Mnih et al. 2015: the max of the target net)
+//            a*_b = argmax_a Q_online(s'_b, a)   (Double DQN, van Hasselt et al. 2016: chosen online,
+//                                                 valued by the target net)
 //            Truncated steps are stored as not terminated, so they bootstrap from s'.
 //            Ties in argmax go to the lowest action index.
 //   loss     L = mean_b smoothL1(Q_online(s_b, a_b) - y_b)   (torch smooth_l1_loss, mean)

@@ -45,8 +45,8 @@
 namespace rlrepro::algos {
 
 struct DqnSettings {
-  bool double_q = false;             // eq. 4: argmax from the online net, value from the target net
-  bool dueling = false;              // eq. 3: Q = V + (A - mean_a A)
+  bool double_q = false;             // van Hasselt et al. 2016: argmax from the online net, value from the target
+  bool dueling = false;              // Wang et al. 2016: Q = V + (A - mean_a A)
   std::vector<int> hidden = {128};   // MLP hidden sizes (vector obs) or FC sizes after the conv (images)
   int conv_channels = 16;            // image obs: one conv layer (MinAtar's 16 filters)
   int conv_kernel = 3;               //            3x3, stride 1, no padding

@@ -102,7 +102,7 @@ void register_sac_algos(std::vector<AlgoEntry>& registry) {
   add("sac-v1", "SAC v1: V and target V, twin Q, fixed alpha 0.2 (Haarnoja et al. 2018a; EAC replication eqs. 4-6)", v1);
   SacSettings per;
   per.per = true;
-  add("sac-per", "SAC v2 with prioritized replay (Schaul et al. 2016 proportional: alpha 0.6, beta 0.4 + 0.001 per step up to 1)", per);
+  add("sac-per", "SAC v2 with prioritized replay (Schaul et al. 2016 proportional: alpha 0.6, beta from 0.4 to 1; here + 0.001 per env step)", per);
 }
 
 }  // namespace rlrepro
