@@ -75,6 +75,15 @@ std::string label_of(const Reference& ref, const std::string& group) {
   return l.empty() ? group : l;
 }
 
+// Numbers we computed, in reasons: levels and powers (0.05, 0.8, not 0.050000000000000003) and margins
+// measured from the data (132.9, not 132.92553333333333), to the four digits the measurement cell shows.
+// A number a person wrote (a margin, a threshold) keeps number_text's exact form.
+std::string fmt_computed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 MetricSpec metric_spec(const Claim& c, const Reference& ref) {
   MetricSpec m;
   m.metric = c.metric;
@@ -230,21 +239,22 @@ Row equivalence_row(const Reference& ref, const Claim& c, const std::string& fir
                                      : c.margin_for(env);
   row.phrase_group = first;
   row.other_group = second;
+  const std::string margin_text = c.margin_rel ? fmt_computed(margin) : number_text(margin);
   if (tost) {
     row.subject = row.opposite_subject = label_of(ref, first) + " and " + label_of(ref, second);
-    row.claimed = cat("equivalent within ±", number_text(margin));
-    row.opposite = cat("apart by more than ", number_text(margin));
+    row.claimed = cat("equivalent within ±", margin_text);
+    row.opposite = cat("apart by more than ", margin_text);
   } else {
     row.subject = row.opposite_subject = label_of(ref, first);
-    row.claimed = cat("not worse than ", label_of(ref, second), " by more than ", number_text(margin));
-    row.opposite = cat("worse than ", label_of(ref, second), " by more than ", number_text(margin));
+    row.claimed = cat("not worse than ", label_of(ref, second), " by more than ", margin_text);
+    row.opposite = cat("worse than ", label_of(ref, second), " by more than ", margin_text);
   }
   row.doc.margin = margin;
   if (c.margin_rel)
     row.doc.margin_rule = cat(*c.margin_rel, " x |", c.margin_of_second ? cat(label_of(ref, second), "'s mean") : "mean of the two group means",
                                c.origin_for(env) != 0 ? cat(" - ", number_text(c.origin_for(env))) : std::string(), "|",
                                c.margin_floor_sd > 0 ? cat(", at least ", number_text(c.margin_floor_sd), " x ", label_of(ref, second),
-                                                           "'s across-seed sd (", number_text(spread_floor), ")")
+                                                           "'s across-seed sd (", fmt_computed(spread_floor), ")")
                                                      : std::string());
   if (!(margin > 0)) {
     row.unusable_reason = "the relative margin is zero (both group means are zero)";
@@ -524,13 +534,6 @@ std::string fmt_p(double p) {
   return buf;
 }
 
-// Levels and powers in reasons: 0.05, 0.8 (not 0.050000000000000003).
-std::string fmt_level(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 // What a row's metric measures, in words, for its reason ("area under the learning curve over the
 // first 20000 steps").
 std::string metric_phrase(const Reference& ref, const Claim& c, const std::string& budget, const std::string& group,
@@ -567,10 +570,10 @@ std::optional<stats::SeedsNeeded> seeds_for(const Row& r, double effect, double 
 std::string seeds_text(const std::optional<stats::SeedsNeeded>& need, double target_power, int family_size,
                        const char* what) {
   if (!need) return "";
-  return need->reached ? cat("; about ", need->seeds, " seeds per group would ", what, " at ", fmt_level(target_power),
+  return need->reached ? cat("; about ", need->seeds, " seeds per group would ", what, " at ", fmt_computed(target_power),
                              " power (alpha/", family_size, ")")
                        : cat("; more than ", need->seeds, " seeds per group would be needed to ", what, " at ",
-                             fmt_level(target_power), " power");
+                             fmt_computed(target_power), " power");
 }
 
 // The row's verdict and its reason in words, from the Holm-adjusted p-values of both directions
@@ -791,7 +794,7 @@ void decide_sequential_row(Row& r, const std::string& where, const SequentialOut
   const std::string test = cat("AdaStop at interim ", interims, " of ", q.K, " (", seeds, " seeds per group: ",
                                seed_range(used), "), statistic ", g3(d.statistic), " against boundary ",
                                std::isfinite(boundary) ? g3(boundary) : std::string("none yet"), "; alpha ",
-                               fmt_level(out.alpha), " over ", comparisons, " comparisons");
+                               fmt_computed(out.alpha), " over ", comparisons, " comparisons");
   const double diff = r.doc.effect ? r.doc.effect->mean_difference.value_or(0.0) : 0.0;
   const std::string observed =
       diff == 0 ? cat("equal means ", where)

@@ -142,3 +142,16 @@ TEST(EquivalencePowerRows, TostOutsideTheMarginLeansAgainst) {
   // The phrase of the old reports is gone: it read as if the data were neutral.
   EXPECT_EQ(reason.find("no number of seeds would give power"), std::string::npos) << reason;
 }
+
+// A margin measured from the data (margin_rel) is a number we computed: the reason shows it to four
+// significant digits, as the measurement cell does, not as the double's exact text. Here it is
+// 0.333 x the mean of the two group means, 0.333 x (10.48 + 10.2) / 2 = 3.44322 (by hand).
+TEST(EquivalencePowerRows, AMarginMeasuredFromTheDataIsShownToFourDigits) {
+  const auto ref = rp::parse_reference(kHeader + claim("eq", "margin_rel = 0.333"), "demo.toml", "demo");
+  const json r = evaluate(ref, {{"a", kA}, {"b", kB}});
+  const json& row = r["claims"][0]["rows"][0];
+  EXPECT_NEAR(row["margin"].get<double>(), 3.44322, 1e-9);
+  const std::string reason = row["reason"];
+  EXPECT_NE(reason.find("within ±3.443 on E"), std::string::npos) << reason;
+  EXPECT_EQ(reason.find("3.4432"), std::string::npos) << reason;
+}
