@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "algos/spac/spac_agent.hpp"
+#include "core/param_set.hpp"
 #include "tests/support/agent_round_trip.hpp"
 
 namespace rlrepro::algos {
@@ -12,7 +13,9 @@ namespace {
 
 SpacSettings small(const std::string& policy) {
   SpacSettings s;
-  s.policy = policy;
+  ParamSet ps;  // the modes parsed from their names, as a TOML file or --set gives them
+  s.bind(ps);
+  ps.set("policy", policy);
   s.components = 3;
   s.hidden = {16, 16};
   s.batch_size = 32;

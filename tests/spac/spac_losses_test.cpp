@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "algos/spac/spac_core.hpp"
+#include "core/param_set.hpp"
 #include "core/rng.hpp"
 #include "tests/support/gradcheck.hpp"
 
@@ -28,11 +29,13 @@ Tiny tiny(int obs_dim, int act_dim, int B, uint64_t seed) {
 
 SpacSettings small(const std::string& policy, const std::string& baseline, const std::string& regularizer) {
   SpacSettings s;
-  s.policy = policy;
-  s.regularizer = regularizer;
+  ParamSet ps;  // the modes parsed from their names, as a TOML file or --set gives them
+  s.bind(ps);
+  ps.set("policy", policy);
+  ps.set("regularizer", regularizer);
+  ps.set("baseline", baseline);
   s.components = 3;
   s.hidden = {6, 5};
-  s.baseline = baseline;
   s.alpha = 0.7;  // large enough that the regulariser's gradient is not negligible beside the score term
   return s;
 }

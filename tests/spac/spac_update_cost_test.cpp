@@ -3,16 +3,19 @@
 #include <gtest/gtest.h>
 
 #include "algos/spac/spac_core.hpp"
+#include "core/param_set.hpp"
 
 namespace rlrepro::algos {
 namespace {
 
 SpacSettings tiny(const std::string& policy, const std::string& baseline) {
   SpacSettings s;
-  s.policy = policy;
+  ParamSet ps;  // the modes parsed from their names, as a TOML file or --set gives them
+  s.bind(ps);
+  ps.set("policy", policy);
+  ps.set("baseline", baseline);
   s.components = 3;
   s.hidden = {5, 4};
-  s.baseline = baseline;
   return s;
 }
 

@@ -62,7 +62,7 @@ void register_spac_algos(std::vector<AlgoEntry>& registry) {
   add("spac", "SPAC: sparse Tsallis actor-critic, V + target V + Q, diagonal Gaussian policy (SAC defaults, alpha 0.2)",
       SpacSettings{});
   SpacSettings mixture;
-  mixture.policy = "mixture";
+  mixture.policy = algos::SpacPolicyKind::Mixture;
   mixture.components = 4;
   mixture.hidden = {100, 100};
   add("spac-mixture", "SPAC with a mixture of 4 Gaussians and 100-100 networks (paper Sec. IV-C, V-A: multi-goal)",

@@ -31,23 +31,46 @@ void SpacCore<T>::sample_actions(const SpacBatch<T>& b, Rng& noise) {
   policy_.sample(b.obs, noise, pi_pass_);
   clipped_.leftCols(B) = pi_pass_.action.leftCols(B).cwiseMax(T(-1)).cwiseMin(T(1));
   critics_.min_q(b.obs, clipped_.leftCols(B), q_pi_);  // one critic: Q itself
-  if (s_.baseline == "sample") {
+  if (s_.baseline == SpacBaseline::Sample) {
     policy_.sample(b.obs, noise, pi_second_);
     clipped_.leftCols(B) = pi_second_.action.leftCols(B).cwiseMax(T(-1)).cwiseMin(T(1));
     critics_.min_q(b.obs, clipped_.leftCols(B), baseline_);
   }
 }
 
+// The product leaves as a rounded value: the compiler may not fuse it into the caller's addition
+// (an FMA). The SPAC curves were first computed with the regulariser chosen at run time, where every
+// use saw the rounded product; fusing it changes the curves at about 1e-7 relative, and the checked-in
+// runs would no longer be what this code computes.
+namespace {
+template <typename T>
+T rounded(T v) {
+#if defined(__GNUC__) && defined(__x86_64__)
+  asm("" : "+x"(v));
+#endif
+  return v;
+}
+}  // namespace
+
 // The regulariser's value at sample i of a pass: alpha/2 (1 - E_pi[pi](s)) for SPAC's sparse
 // Tsallis entropy, -alpha log pi(a|s) of the sampled action for SAC's Shannon entropy.
 template <typename T>
-T SpacCore<T>::regulariser(const typename SpacPolicy<T>::Pass& pass, Eigen::Index i) const {
-  return s_.shannon() ? -T(s_.alpha) * pass.logp(i) : T(0.5 * s_.alpha) * (T(1) - pass.pi_sq(i));
+template <SpacRegularizer R>
+T SpacCore<T>::regulariser(const Pass& pass, Eigen::Index i) const {
+  if constexpr (R == SpacRegularizer::Shannon) return rounded(-T(s_.alpha) * pass.logp(i));
+  else return rounded(T(0.5 * s_.alpha) * (T(1) - pass.pi_sq(i)));
 }
 
 template <typename T>
 T SpacCore<T>::value_loss_and_grad(const SpacBatch<T>& b) {
-  return value_.loss_and_grad(b.obs, [&](Eigen::Index i) { return q_pi_(i) + regulariser(pi_pass_, i); });
+  return s_.shannon() ? value_loss_and_grad<SpacRegularizer::Shannon>(b)
+                      : value_loss_and_grad<SpacRegularizer::Tsallis>(b);
+}
+
+template <typename T>
+template <SpacRegularizer R>
+T SpacCore<T>::value_loss_and_grad(const SpacBatch<T>& b) {
+  return value_.loss_and_grad(b.obs, [&](Eigen::Index i) { return q_pi_(i) + regulariser<R>(pi_pass_, i); });
 }
 
 // Tsallis: the likelihood-ratio term of E_a[Q] with the closed-form regulariser's own gradient
@@ -57,25 +80,45 @@ T SpacCore<T>::value_loss_and_grad(const SpacBatch<T>& b) {
 // Baselines: value b = V(s) (minus the Tsallis term, which has its own gradient); sample b = the
 // regularised value of a second, independent action; none b = 0.
 template <typename T>
-T SpacCore<T>::actor_loss_and_grad(const SpacBatch<T>& b) {
-  const Eigen::Index B = b.obs.cols();
-  const bool shannon = s_.shannon();
+template <SpacRegularizer R, SpacBaseline Bl>
+void SpacCore<T>::actor_advantages(Eigen::Index B) {
+  constexpr bool shannon = R == SpacRegularizer::Shannon;
   const T half_alpha = T(0.5 * s_.alpha);
   const nn::RowVec<T>& v_s = value_.values();  // V(s) before this update
   for (Eigen::Index i = 0; i < B; ++i) {
     T base = T(0);
-    if (s_.baseline == "value") base = shannon ? v_s(i) : v_s(i) - regulariser(pi_pass_, i);
-    else if (s_.baseline == "sample") base = shannon ? baseline_(i) + regulariser(pi_second_, i) : baseline_(i);
-    advantage_(i) = q_pi_(i) + (shannon ? regulariser(pi_pass_, i) : T(0)) - base;
+    if constexpr (Bl == SpacBaseline::Value) base = shannon ? v_s(i) : v_s(i) - regulariser<R>(pi_pass_, i);
+    else if constexpr (Bl == SpacBaseline::Sample) base = shannon ? baseline_(i) + regulariser<R>(pi_second_, i) : baseline_(i);
+    advantage_(i) = q_pi_(i) + (shannon ? regulariser<R>(pi_pass_, i) : T(0)) - base;
     dlogp_(i) = -advantage_(i) / T(B);
     dpisq_(i) = shannon ? T(0) : half_alpha / T(B);  // d/dI of -alpha/2 (1 - I) / B
   }
+}
+
+// The surrogate's value over a pass that holds log pi (and E_pi[pi]) of the sampled actions.
+template <typename T>
+template <SpacRegularizer R>
+T SpacCore<T>::actor_objective(const Pass& pass, Eigen::Index B) const {
+  constexpr bool shannon = R == SpacRegularizer::Shannon;
+  T loss = T(0);
+  for (Eigen::Index i = 0; i < B; ++i) loss -= advantage_(i) * pass.logp(i) + (shannon ? T(0) : regulariser<R>(pass, i));
+  return loss / T(B);
+}
+
+template <typename T>
+T SpacCore<T>::actor_loss_and_grad(const SpacBatch<T>& b) {
+  using R = SpacRegularizer;
+  using Bl = SpacBaseline;
+  const Eigen::Index B = b.obs.cols();
+  const bool shannon = s_.shannon();
+  switch (s_.baseline) {
+    case Bl::Value: shannon ? actor_advantages<R::Shannon, Bl::Value>(B) : actor_advantages<R::Tsallis, Bl::Value>(B); break;
+    case Bl::Sample: shannon ? actor_advantages<R::Shannon, Bl::Sample>(B) : actor_advantages<R::Tsallis, Bl::Sample>(B); break;
+    case Bl::None: shannon ? actor_advantages<R::Shannon, Bl::None>(B) : actor_advantages<R::Tsallis, Bl::None>(B); break;
+  }
   policy_.net().zero_grad();
   policy_.backward(pi_pass_, dlogp_.head(B), dpisq_.head(B));
-  T loss = T(0);
-  for (Eigen::Index i = 0; i < B; ++i)
-    loss -= advantage_(i) * pi_pass_.logp(i) + (shannon ? T(0) : regulariser(pi_pass_, i));
-  return loss / T(B);
+  return shannon ? actor_objective<R::Shannon>(pi_pass_, B) : actor_objective<R::Tsallis>(pi_pass_, B);
 }
 
 template <typename T>
@@ -83,11 +126,16 @@ T SpacCore<T>::actor_surrogate(const SpacBatch<T>& b) {
   const Eigen::Index B = b.obs.cols();
   policy_.forward(b.obs, pi_check_);
   policy_.log_prob(pi_pass_.action.leftCols(B), pi_check_);
-  const bool shannon = s_.shannon();
-  T loss = T(0);
-  for (Eigen::Index i = 0; i < B; ++i)
-    loss -= advantage_(i) * pi_check_.logp(i) + (shannon ? T(0) : regulariser(pi_check_, i));
-  return loss / T(B);
+  return s_.shannon() ? actor_objective<SpacRegularizer::Shannon>(pi_check_, B)
+                      : actor_objective<SpacRegularizer::Tsallis>(pi_check_, B);
+}
+
+template <typename T>
+template <SpacRegularizer R>
+double SpacCore<T>::regulariser_sum(Eigen::Index B) const {
+  double reg = 0;
+  for (Eigen::Index i = 0; i < B; ++i) reg += double(regulariser<R>(pi_pass_, i));
+  return reg;
 }
 
 template <typename T>
@@ -133,8 +181,7 @@ void SpacCore<T>::update(const SpacBatch<T>& b, Rng& noise, SpacUpdateStats& st)
     q_pi += double(q_pi_(i));
     pisq += double(pi_pass_.pi_sq(i));
   }
-  double reg = 0;
-  for (Eigen::Index i = 0; i < B; ++i) reg += double(regulariser(pi_pass_, i));
+  const double reg = s_.shannon() ? regulariser_sum<SpacRegularizer::Shannon>(B) : regulariser_sum<SpacRegularizer::Tsallis>(B);
   obj = (q_pi + reg) / double(B);
   const int ls = (policy_.is_mixture() ? policy_.components() : 1) * action_dim_;
   const auto log_std = pi_pass_.head.bottomLeftCorner(ls, B);
@@ -157,7 +204,7 @@ UpdateCost SpacCore<T>::update_cost(int B) const {
   const auto& pi = policy_.net();
   add_forward(pi, B, c);            // a ~ pi(s)
   critics_.add_forward_cost(B, c);  // Q(s, clip(a))
-  if (s_.baseline == "sample") {
+  if (s_.baseline == SpacBaseline::Sample) {
     add_forward(pi, B, c);
     critics_.add_forward_cost(B, c);
   }

@@ -126,8 +126,20 @@ class SpacCore {
   void load(const ArchiveReader& r, const std::string& prefix);
 
  private:
+  using Pass = typename SpacPolicy<T>::Pass;
   void check_parameters() const;
-  T regulariser(const typename SpacPolicy<T>::Pass& pass, Eigen::Index i) const;
+  // The mode-dependent loops, one instance per mode: the modes are template arguments, so the
+  // loops compare no mode per sample (the regulariser's product stays unfused: see rounded()).
+  template <SpacRegularizer R>
+  T regulariser(const Pass& pass, Eigen::Index i) const;
+  template <SpacRegularizer R>
+  T value_loss_and_grad(const SpacBatch<T>& batch);
+  template <SpacRegularizer R, SpacBaseline Bl>
+  void actor_advantages(Eigen::Index batch);
+  template <SpacRegularizer R>
+  T actor_objective(const Pass& pass, Eigen::Index batch) const;
+  template <SpacRegularizer R>
+  double regulariser_sum(Eigen::Index batch) const;
 
   SpacSettings s_;
   int obs_dim_, action_dim_, max_batch_;

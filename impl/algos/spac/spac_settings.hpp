@@ -14,8 +14,13 @@
 
 namespace rlrepro::algos {
 
+// Modes, parsed once from their names (ParamSet::add_choice), so the update compares enums.
+enum class SpacPolicyKind { Gaussian, Mixture };  // gaussian (MuJoCo, as the paper), mixture (Section IV-C)
+enum class SpacRegularizer { Tsallis, Shannon };
+enum class SpacBaseline { Value, Sample, None };
+
 struct SpacSettings {
-  std::string policy = "gaussian";   // gaussian (MuJoCo, as the paper) or mixture (Section IV-C)
+  SpacPolicyKind policy = SpacPolicyKind::Gaussian;
   int components = 4;                // mixture components K (Section V-A: four)
   std::vector<int> hidden = {256, 256};
   double lr = 3e-4;                  // actor, Q and V
@@ -25,9 +30,9 @@ struct SpacSettings {
   // tsallis: SPAC's sparse Tsallis entropy 1/2 (1 - E_pi[pi]); shannon: SAC's -log pi on the same
   // policy, networks and likelihood-ratio update (SAC v1 as its authors ran the multi-goal example
   // with a Gaussian mixture), so that a comparison differs in the regulariser alone.
-  std::string regularizer = "tsallis";
-  std::string baseline = "value";    // value: b(s) = V(s) - alpha/2 (1 - E_pi[pi]); sample: Q(s, a'),
-                                     // a' a second, independent draw; none: b = 0
+  SpacRegularizer regularizer = SpacRegularizer::Tsallis;
+  SpacBaseline baseline = SpacBaseline::Value;  // value: b(s) = V(s) - alpha/2 (1 - E_pi[pi]); sample: Q(s, a'),
+                                                // a' a second, independent draw; none: b = 0
   int batch_size = 256;
   int64_t buffer_size = 1000000;
   int64_t start_steps = 10000;
@@ -38,8 +43,8 @@ struct SpacSettings {
 
   void bind(ParamSet& ps);
   void validate() const;  // names the offending key
-  bool mixture() const { return policy == "mixture"; }
-  bool shannon() const { return regularizer == "shannon"; }
+  bool mixture() const { return policy == SpacPolicyKind::Mixture; }
+  bool shannon() const { return regularizer == SpacRegularizer::Shannon; }
   int policy_components() const { return mixture() ? components : 0; }
   int64_t first_update_step() const { return update_after < 0 ? start_steps : update_after; }
 };
