@@ -223,7 +223,7 @@ rlrepro::cli::CommandRegistrar reg_archive("", 43, [](CLI::App& app) {
   cmd->callback([a] {
     const rp::EnginePaths paths = a->paths.resolve();
     const rp::Reference ref = rp::load_paper(paths, a->paper);
-    const rp::GridPlan plan = rp::expand_grid(ref, a->budget, paths.runs);
+    const rp::GridPlan plan = rp::plan_on_disk(paths, ref, a->budget);  // a sequential budget: every stage run
     const fs::path out = a->out.empty() ? paths.source / "reports" / "runs" / a->budget : fs::absolute(a->out);
     const auto s = rp::archive_runs(plan, ref.id, out, paths.results / ref.id / a->budget / "execution.json");
     std::cout << "[archive] " << ref.id << " at " << a->budget << ": " << s.runs << " runs, " << s.bytes

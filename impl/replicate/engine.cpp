@@ -214,6 +214,10 @@ Evaluation evaluate_existing_stages(const Reference& ref, const std::string& bud
 
 }  // namespace
 
+GridPlan plan_on_disk(const EnginePaths& paths, const Reference& ref, const std::string& budget) {
+  return evaluate_existing_stages(ref, budget, paths.runs, live_registry(), CheckRunner{}).plan;
+}
+
 std::vector<RunJob> jobs_for(const GridPlan& plan, const CostModel& cost) {
   std::vector<RunJob> jobs;
   for (const PlannedRun* r : plan.unique_runs())

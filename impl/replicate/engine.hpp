@@ -37,6 +37,9 @@ std::filesystem::path results_dir(const EnginePaths& paths, const std::string& p
 std::filesystem::path report_file(const EnginePaths& paths, const std::string& paper, const std::string& budget);
 
 std::vector<RunJob> jobs_for(const GridPlan& plan, const class CostModel& cost);
+// The runs a budget has on disk, as analyze reads them: a fixed budget's grid, or a sequential
+// budget's stages replayed from its runs (what `rlrepro archive` copies).
+GridPlan plan_on_disk(const EnginePaths& paths, const Reference& ref, const std::string& budget);
 // The grid, what it will cost and what it skips, as printed by --dry-run (and before a real run).
 // "40 runs, about 1h 17m of single-core compute (38m on 2 cores)": a budget's cost in one line.
 std::string budget_cost_line(const Reference& ref, const std::string& budget, const EnginePaths& paths);

@@ -143,3 +143,33 @@ TEST(SequentialBudget, ResumesAfterAnInterruptionAtAnyPointWithTheSameResult) {
   fs::remove_all(d.root);
   fs::remove_all(k.root);
 }
+
+// `rlrepro archive` of a sequential budget copies the runs of every stage that ran (stage 1 alone
+// would rebuild interim 1 only), and analyse from the archive alone gives the same decisions.
+TEST(SequentialBudget, TheArchiveHoldsEveryStagesRunsAndRebuildsTheSameDecisions) {
+  if (binary().empty()) GTEST_SKIP() << "RLREPRO_BINARY not set (run through ctest)";
+  const Dirs d = make_dirs("archive");
+  const std::string src = "RLREPRO_SOURCE_DIR=" + (d.root / "source").string() + " ";
+  std::string out;
+  ASSERT_EQ(run_bounded(src + binary() + " replicate" + d.flags(), out, 300), 0) << out;
+  const fs::path archive = d.root / "archive";
+  const std::string paths = " --paper seq --budget staged --runs-dir " + d.runs.string() + " --results-dir " +
+                            d.results.string() + " --reports-dir " + d.reports.string();
+  ASSERT_EQ(run_bounded(src + binary() + " archive" + paths + " --out " + archive.string(), out, 60), 0) << out;
+  // 6 CartPole and 9 Pendulum runs (the test above), each folder once.
+  int folders = 0;
+  for (const auto& e : fs::directory_iterator(archive / "seq"))
+    if (e.is_directory()) ++folders;
+  EXPECT_EQ(folders, 15) << out;
+  const fs::path results2 = d.root / "results2";
+  ASSERT_EQ(run_bounded(src + binary() + " analyze --paper seq --budget staged --runs-dir " + archive.string() +
+                            " --results-dir " + results2.string(),
+                        out, 60),
+            0)
+      << out;
+  const json rebuilt = json::parse(rlrepro::read_file(results2 / "seq" / "staged" / "claims.json"));
+  EXPECT_EQ(outcome(rebuilt), kExpected);
+  EXPECT_EQ(rebuilt["sequential"]["boundaries"], claims_of(d)["sequential"]["boundaries"]);
+  EXPECT_EQ(rebuilt["sequential"].value("interims_run", 0), 3);
+  fs::remove_all(d.root);
+}
