@@ -27,10 +27,12 @@ namespace {
 
 struct Dirs {
   fs::path root, runs, results, reports;
-  std::string flags() const {
-    return " --paper seq --budget staged --jobs 2 --no-figures --runs-dir " + runs.string() + " --results-dir " +
-           results.string() + " --reports-dir " + reports.string();
+  // The paper, budget and folders, as every subcommand takes them.
+  std::string paths() const {
+    return " --paper seq --budget staged --runs-dir " + runs.string() + " --results-dir " + results.string() +
+           " --reports-dir " + reports.string();
   }
+  std::string flags() const { return paths() + " --jobs 2 --no-figures"; }
 };
 
 Dirs make_dirs(const std::string& name) {
@@ -153,9 +155,7 @@ TEST(SequentialBudget, TheArchiveHoldsEveryStagesRunsAndRebuildsTheSameDecisions
   std::string out;
   ASSERT_EQ(run_bounded(src + binary() + " replicate" + d.flags(), out, 300), 0) << out;
   const fs::path archive = d.root / "archive";
-  const std::string paths = " --paper seq --budget staged --runs-dir " + d.runs.string() + " --results-dir " +
-                            d.results.string() + " --reports-dir " + d.reports.string();
-  ASSERT_EQ(run_bounded(src + binary() + " archive" + paths + " --out " + archive.string(), out, 60), 0) << out;
+  ASSERT_EQ(run_bounded(src + binary() + " archive" + d.paths() + " --out " + archive.string(), out, 60), 0) << out;
   // 6 CartPole and 9 Pendulum runs (the test above), each folder once.
   int folders = 0;
   for (const auto& e : fs::directory_iterator(archive / "seq"))
