@@ -2,7 +2,8 @@
 // rate of the same shapes through the layers' GEMM alone, and both as fractions of the machine's
 // measured FP32 peak (impl/algos/common/update_bench.hpp). --papers runs every off-policy
 // algorithm of the four papers with its own registered settings (network, batch) on a MuJoCo-sized
-// (17 observations, 6 actions) or MinAtar-sized (4 x 10 x 10, 6 actions) problem.
+// (17 observations, 6 actions) or MinAtar-sized (4 x 10 x 10, 6 actions) problem. --eigen also
+// times each update with Eigen's product as the layers' float kernel and prints the speed-up.
 #include <cstdio>
 #include <iostream>
 
@@ -46,8 +47,23 @@ void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResu
   } else {
     std::printf("FLOPs per update: unknown (the agent does not report its GEMMs)\n");
   }
-  std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f peak_fraction=%.3f gemm_peak_fraction=%.3f\n",
+  if (!r.per_gemm.empty()) {
+    std::printf("its GEMM shapes, each alone (op m x n x k, times per update, GFLOP/s, of peak, share of the update's "
+                "GEMM FLOPs):\n");
+    for (const auto& g : r.per_gemm)
+      std::printf("  %c%c %5d x %5d x %5d  x%-2d %8.1f %6.2f %6.1f%%\n", g.shape.lhs_transposed ? 'T' : 'N',
+                  g.shape.rhs_transposed ? 'T' : 'N', g.shape.m, g.shape.n, g.shape.k, g.count, g.gflops, g.gflops / peak,
+                  100.0 * g.count * g.shape.flops() / r.flops_per_update);
+  }
+  if (r.eigen_updates_per_s > 0)
+    std::printf("the same update on Eigen's product (in the same rounds): %.1f updates/s; ours/Eigen %.2f\n",
+                r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
+  std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f peak_fraction=%.3f gemm_peak_fraction=%.3f",
               algo.c_str(), r.updates_per_s, r.gflops, r.gemm_gflops, r.gflops / peak, r.gemm_gflops / peak);
+  if (r.eigen_updates_per_s > 0)
+    std::printf(" eigen_updates_per_s=%.2f speedup_over_eigen=%.3f", r.eigen_updates_per_s,
+                r.updates_per_s / r.eigen_updates_per_s);
+  std::printf("\n");
 }
 
 rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
@@ -62,6 +78,12 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
   cmd->add_option("--batch", a->batch, "Minibatch size (the algorithm's 'batch_size' key)")->default_val(256);
   cmd->add_option("--seconds", a->opt.seconds, "Seconds of timing for the update and for the GEMMs")->default_val(3.0);
   cmd->add_option("--set", a->overrides, "Further algorithm parameter key=value (repeatable)");
+  cmd->add_flag("--eigen", a->opt.compare_eigen,
+                "Also time the update with the layers' float products on Eigen's kernel, in the same rounds, and print "
+                "the speed-up of ours");
+  cmd->add_option("--per-gemm", a->opt.per_gemm_seconds,
+                  "Also time each distinct GEMM shape of the update alone, this many seconds per shape")
+      ->default_val(0.0);
   cmd->add_flag("--papers", a->papers,
                 "Every off-policy algorithm of the four papers with its registered settings (ignores --algo, --hidden, "
                 "--batch)");
@@ -77,8 +99,8 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
       const Entry entries[] = {{"sac", false},  {"sac-v1", false},        {"sac-per", false},      {"td3", false},
                                {"ddpg", false}, {"ddpg-original", false}, {"spac", false},         {"spac-mixture", false},
                                {"eac", false},  {"dqn-minatar", true},    {"d3qn-minatar", true}};
-      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s\n", "algo", "problem", "updates/s", "FLOP/update", "GFLOP/s",
-                  "of peak", "GEMMs", "of peak");
+      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s%s\n", "algo", "problem", "updates/s", "FLOP/update", "GFLOP/s",
+                  "of peak", "GEMMs", "of peak", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
       for (const auto& e : entries) {
         rlrepro::algos::UpdateBenchOptions opt = a->opt;
         if (e.minatar) {
@@ -86,9 +108,12 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
           opt.discrete_actions = 6;
         }
         const auto r = run_one(e.algo, {}, opt);
-        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f\n", e.algo, e.minatar ? "4x10x10/6" : "17/6",
+        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f", e.algo, e.minatar ? "4x10x10/6" : "17/6",
                     r.updates_per_s, r.flops_per_update, r.gflops, r.gflops / peak.gflops, r.gemm_gflops,
                     r.gemm_gflops / peak.gflops);
+        if (r.eigen_updates_per_s > 0)
+          std::printf(" %9.1f %9.2f", r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
+        std::printf("\n");
         std::fflush(stdout);
       }
       return;

@@ -12,6 +12,7 @@
 #include "command_registry.hpp"
 #include "core/cpu_cache.hpp"
 #include "core/rng.hpp"
+#include "nn/float_products.hpp"
 #include "nn/fma_peak.hpp"
 #include "nn/gemm.hpp"
 #include "train/algo_registry.hpp"
@@ -26,6 +27,7 @@ struct Args {
   int obs = 17, act = 6, batch = 64;
   std::string hidden = "64,64";
   double seconds = 3.0;
+  bool eigen = false;
   std::vector<std::string> overrides;
 };
 
@@ -39,6 +41,9 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
   cmd->add_option("--batch", a->batch, "Minibatch size")->default_val(64);
   cmd->add_option("--seconds", a->seconds, "Seconds of timing for each measurement")->default_val(3.0);
   cmd->add_option("--set", a->overrides, "Further parameter key=value (repeatable)");
+  cmd->add_flag("--eigen", a->eigen,
+                "Every other iteration's update runs with the layers' float products on Eigen's kernel; print the "
+                "speed-up of ours");
   cmd->callback([a] {
     Eigen::setNbThreads(1);
     rlrepro::configure_eigen_caches();
@@ -56,10 +61,10 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
     rlrepro::Diagnostics diag(agent->diagnostic_names());
     const int per_iter = s.n_epochs * ((s.n_steps + s.batch_size - 1) / s.batch_size);
     // Collection (act + observe) and the update are timed apart.
-    double collect_s = 0, update_s = 0;
-    long iterations = 0;
+    double collect_s = 0, update_s = 0, eigen_update_s = 0;
+    long iterations = 0, timed = 0, eigen_timed = 0;
     int64_t t = 0;
-    while (update_s < a->seconds || iterations < 2) {
+    while (update_s < a->seconds || timed < 2 || (a->eigen && eigen_timed < 2)) {
       auto t0 = Clock::now();
       for (int i = 0; i < s.n_steps; ++i, ++t) {
         agent->act(obs, action, true);
@@ -68,15 +73,25 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
         obs = next;
       }
       const double c = since(t0);
-      t0 = Clock::now();
-      agent->update(t, diag);
-      const double u = since(t0);
-      if (iterations++ > 0) {  // the first iteration warms up
+      const bool eigen_turn = a->eigen && iterations % 2 == 0;  // iterations 2, 4, ...: Eigen's kernel
+      double u;
+      {
+        const rlrepro::nn::ScopedFloatProducts kernel(eigen_turn ? rlrepro::nn::FloatProducts::eigen
+                                                                 : rlrepro::nn::FloatProducts::gemm);
+        t0 = Clock::now();
+        agent->update(t, diag);
+        u = since(t0);
+      }
+      if (iterations++ == 0) continue;  // the first iteration warms up
+      if (eigen_turn) {
+        eigen_update_s += u;
+        ++eigen_timed;
+      } else {
         collect_s += c;
         update_s += u;
+        ++timed;
       }
     }
-    const long timed = iterations - 1;
     const double steps_per_s = double(timed * per_iter) / update_s;
     const auto cost = dynamic_cast<rlrepro::algos::HasUpdateCost&>(*agent).update_cost();
     // The same shapes through the layers' GEMM alone (nn/gemm.hpp), on their own operands.
@@ -113,8 +128,14 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
                 "the same GEMMs alone %.2f GFLOP/s (%.2f of peak)\n",
                 cost.flops(), cost.gemms.size(), gflops, gflops / peak.gflops, peak.gflops, gemm_gflops,
                 gemm_gflops / peak.gflops);
-    std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f\n", a->algo.c_str(), steps_per_s, gflops,
+    std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f", a->algo.c_str(), steps_per_s, gflops,
                 gemm_gflops);
+    if (a->eigen) {
+      const double eigen_steps_per_s = double(eigen_timed * per_iter) / eigen_update_s;
+      std::printf(" eigen_updates_per_s=%.2f speedup_over_eigen=%.3f", eigen_steps_per_s,
+                  steps_per_s / eigen_steps_per_s);
+    }
+    std::printf("\n");
   });
 });
 

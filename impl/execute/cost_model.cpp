@@ -12,25 +12,37 @@ namespace rlrepro::replicate {
 
 namespace fs = std::filesystem;
 
-double table_steps_per_second(const std::string& algo) {
-  // Whole-run env steps/s on one core of the 2-core development machine (AMD EPYC, AVX2, measured
-  // FP32 peak 102 GFLOP/s). The rates of the Eigen-GEMM build (an off-policy update at 256-256 /
-  // batch 256 near 90 updates/s here; spac on InvertedPendulum-v4: 218 steps/s on an idle core;
-  // spac-mixture on the multi-goal worlds: 300-1100 steps/s; the DQN family on MinAtar with
-  // d3qn-sac-per's settings: 4700-6000 steps/s), each multiplied by the speed-up of its update on
-  // the layers' own GEMM (nn/gemm.hpp), measured in one sitting with both binaries (`bench update
-  // --algo A`, `bench update-ppo`, and 30k-step MinAtar runs for the DQN family): sac 1.43, sac-v1
-  // 1.51, sac-per 1.54, td3 1.48, ddpg 1.50, spac 1.38, spac-mixture 1.19, eac 1.37, ppo 1.42, dqn
-  // 1.20, d3qn 1.25. A 100k-step SAC run on Hopper-v4 spends 98% of its time in updates (`bench
-  // train`), so the update's speed-up is the run's. Algorithms not listed count as sac.
-  static const std::map<std::string, double> table = {
-      {"random", 20000.0}, {"ppo", 2840.0},      {"sac", 257.0},     {"sac-v1", 227.0}, {"sac-per", 277.0},
-      {"spac", 276.0},     {"spac-mixture", 595.0},
-      {"eac", 123.0},      {"td3", 414.0},       {"ddpg", 375.0},    {"dqn", 6000.0},   {"ddqn", 6000.0},
-      {"dueling", 6000.0}, {"d3qn", 6000.0},
+TableRate table_rate(const std::string& algo) {
+  // Eigen rates: whole-run env steps/s on one core of the 2-core AMD EPYC development machine
+  // (Zen 3, AVX2) with Eigen's product as the layers' float kernel: an off-policy update at 256-256 /
+  // batch 256 near 90 updates/s there; spac on InvertedPendulum-v4 about 200 steps/s on an idle
+  // core; spac-mixture on the multi-goal worlds 300-1100 steps/s; the DQN family on MinAtar with
+  // d3qn-sac-per's settings 4700-6000 steps/s.
+  // Speed-ups: our GEMM over Eigen's product, both in one binary (the switch of
+  // nn/float_products.hpp), on the 2-core AVX-512 AMD EPYC of issue 23 (FP32 peak 207-216 GFLOP/s by
+  // `rlrepro bench nn`), 2026-12-18, a shared machine whose rates drift by 10-15% within an hour
+  // (the ratio of one sitting drifts less). Off-policy learners on MuJoCo-sized problems: the median
+  // of three `bench update --papers --eigen` sittings (their runs spend ~97% of the time in updates,
+  // `bench train --algo sac --env Hopper-v4`); the others by whole runs, `bench train ... --eigen`:
+  // spac-mixture on MultiGoal-v0 (20,000 steps: 1.22; its update alone 1.14-1.20), dqn (1.19, 1.15:
+  // the mean) and d3qn (1.14, taken for dueling too) on MinAtar-Breakout-v0 with d3qn-sac-per's
+  // settings (30,000 steps), ppo on Hopper-v4 (50,000 steps: 1.00, since its runs spend 7% of the time
+  // in updates and 80% in the simulator; its update alone, `bench update-ppo --eigen`, 1.43).
+  // Algorithms not listed count as sac.
+  static const std::map<std::string, TableRate> table = {
+      {"random", {20000.0, 1.0}},      {"ppo", {2000.0, 1.00}},         {"sac", {180.0, 1.53}},
+      {"sac-v1", {150.0, 1.51}},       {"sac-per", {180.0, 1.49}},      {"spac", {200.0, 1.51}},
+      {"spac-mixture", {500.0, 1.22}}, {"eac", {90.0, 1.43}},           {"td3", {280.0, 1.49}},
+      {"ddpg", {250.0, 1.50}},         {"dqn", {5000.0, 1.17}},         {"ddqn", {5000.0, 1.17}},
+      {"dueling", {5000.0, 1.14}},     {"d3qn", {4800.0, 1.14}},
   };
   const auto it = table.find(algo);
-  return it == table.end() ? 257.0 : it->second;
+  return it == table.end() ? table.at("sac") : it->second;
+}
+
+double table_steps_per_second(const std::string& algo) {
+  const TableRate r = table_rate(algo);
+  return r.eigen_steps_per_second * r.gemm_speedup;
 }
 
 CostModel CostModel::from_runs(const fs::path& dir) {
@@ -80,6 +92,10 @@ double CostModel::steps_per_second(const TrainSpec& spec) const {
 
 double CostModel::estimate_seconds(const TrainSpec& spec) const {
   return static_cast<double>(spec.steps) / steps_per_second(spec);
+}
+
+double CostModel::eigen_estimate_seconds(const TrainSpec& spec) const {
+  return estimate_seconds(spec) * table_rate(spec.algo).gemm_speedup;
 }
 
 std::string format_duration(double s) {

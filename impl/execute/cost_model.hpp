@@ -12,7 +12,16 @@
 
 namespace rlrepro::replicate {
 
-// env steps per second on one core of this machine, including updates and evaluation overhead.
+// A table row: whole-run env steps per second on one core, on Eigen's product as the layers' float
+// kernel, and the speed-up of our GEMM (nn/gemm.hpp) over it (sources in cost_model.cpp).
+struct TableRate {
+  double eigen_steps_per_second = 0;
+  double gemm_speedup = 1;
+};
+TableRate table_rate(const std::string& algo);
+
+// env steps per second on one core, including updates and evaluation overhead: the table's Eigen
+// rate times the speed-up of our GEMM.
 double table_steps_per_second(const std::string& algo);
 
 class CostModel {
@@ -23,6 +32,9 @@ class CostModel {
   double steps_per_second(const TrainSpec& spec) const;
   bool measured(const TrainSpec& spec) const;
   double estimate_seconds(const TrainSpec& spec) const;
+  // The same run on Eigen's product (the kernel before nn/gemm.hpp): the estimate times the
+  // algorithm's GEMM speed-up from the table, so `--dry-run` can print the cost before and after.
+  double eigen_estimate_seconds(const TrainSpec& spec) const;
 
  private:
   std::map<std::string, std::vector<double>> rates_;  // algo|env|settings -> steps/s of each finished run

@@ -61,11 +61,22 @@ void Conv2d<T>::forward(const ConstMatRef<T>& x, MatRef<T> y, Conv2dScratch<T>& 
   if (s.columns.cols() < positions * batch) fail("Conv2d::forward: scratch sized for fewer than ", batch, " samples");
 
   // im2col: column b*OH*OW + oy*OW + ox holds the receptive field of that output position.
+  // A field wholly inside the image (every position when there is no padding) is copied as C*K
+  // rows of K contiguous values, without the bounds test per value of the general loop.
   for (Eigen::Index b = 0; b < batch; ++b) {
     const T* img = x.col(b).data();
     for (int oy = 0; oy < OH; ++oy)
       for (int ox = 0; ox < OW; ++ox) {
         T* col = s.columns.col(b * positions + oy * OW + ox).data();
+        const int y0 = oy * S - P, x0 = ox * S - P;
+        if (y0 >= 0 && y0 + K <= H && x0 >= 0 && x0 + K <= W) {
+          for (int c = 0; c < C; ++c)
+            for (int ky = 0; ky < K; ++ky) {
+              const T* row = img + (c * H + y0 + ky) * W + x0;
+              for (int kx = 0; kx < K; ++kx) *col++ = row[kx];
+            }
+          continue;
+        }
         for (int c = 0; c < C; ++c)
           for (int ky = 0; ky < K; ++ky) {
             const int iy = oy * S - P + ky;

@@ -12,7 +12,23 @@ constexpr long kIters = 100'000;
 // One call: kIters iterations of independent FMA chains (two FMA ports x 4-cycle latency need 8
 // chains in flight; more than that hides any scheduling slack).
 void fma_loop() {
-#if defined(__AVX2__) && defined(__FMA__)
+#if defined(__AVX512F__)
+  // 32 zmm registers: 30 chains + 2 sources.
+  asm volatile(
+      "vpxord %%zmm30, %%zmm30, %%zmm30\n\t"
+      "vpxord %%zmm31, %%zmm31, %%zmm31\n\t"
+      "mov %0, %%rcx\n\t"
+      "1:\n\t"
+#define F(r) "vfmadd231ps %%zmm30, %%zmm31, %%zmm" #r "\n\t"
+      F(0) F(1) F(2) F(3) F(4) F(5) F(6) F(7) F(8) F(9) F(10) F(11) F(12) F(13) F(14) F(15) F(16) F(17) F(18)
+          F(19) F(20) F(21) F(22) F(23) F(24) F(25) F(26) F(27) F(28) F(29)
+#undef F
+      "dec %%rcx\n\t"
+      "jnz 1b\n\t" ::"r"(kIters)
+      : "rcx", "xmm0", "xmm1", "xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9", "xmm10", "xmm11",
+        "xmm12", "xmm13", "xmm14", "xmm15", "xmm16", "xmm17", "xmm18", "xmm19", "xmm20", "xmm21", "xmm22", "xmm23",
+        "xmm24", "xmm25", "xmm26", "xmm27", "xmm28", "xmm29", "xmm30", "xmm31");
+#elif defined(__AVX2__) && defined(__FMA__)
   // 16 ymm registers: 14 chains + 2 sources.
   asm volatile(
       "vxorps %%xmm14, %%xmm14, %%xmm14\n\t"
@@ -35,7 +51,11 @@ void fma_loop() {
 #endif
 }
 
-#if defined(__AVX2__) && defined(__FMA__)
+// The widest FMA the build targets, since that is what the GEMM kernel (nn/gemm.cpp) uses too.
+#if defined(__AVX512F__)
+constexpr double kFlopsPerCall = kIters * 30.0 * 16 * 2;
+constexpr const char* kWhat = "AVX-512 FMA, 30 independent zmm chains";
+#elif defined(__AVX2__) && defined(__FMA__)
 constexpr double kFlopsPerCall = kIters * 14.0 * 8 * 2;
 constexpr const char* kWhat = "AVX2 FMA, 14 independent ymm chains";
 #else

@@ -6,7 +6,7 @@ namespace rlrepro::nn {
 
 struct FmaPeak {
   double gflops = 0;       // best of the timed rounds
-  const char* what = "";   // "AVX2 FMA, 14 independent ymm chains", ...
+  const char* what = "";   // "AVX-512 FMA, 30 independent zmm chains", ...
 };
 
 // Best of `rounds` rounds of about `seconds` each.

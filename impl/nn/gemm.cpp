@@ -10,10 +10,11 @@
 // column-major is always read in place (broadcast loads from NR columns), small or little-reused
 // operands too. A schedule decision (normal vs "swapped", C^T = op(B)^T op(A)^T with transposed C
 // tiles) picks the better register-tile fill for small m (e.g. NT 12 x 256 x 256).
-// Register tile: AVX2+FMA 16 x 6 (ymm); n-edge tiles have their own exact width (no wasted FMAs,
-// no temporary tile), m-edge tiles use partial loads/stores. An AVX-512 machine runs the same
-// AVX2 path (a 32 x 12 zmm tile was written but could not be run on the machines this project
-// has, so it is not part of the build).
+// Register tile: AVX-512F 32 x 12 (zmm) where the build targets AVX-512 (-march=native on such a
+// machine), else AVX2+FMA 16 x 6 (ymm). n-edge tiles have their own exact width (no wasted FMAs,
+// no temporary tile), m-edge tiles use partial (masked) loads/stores. Packing, the transposed C
+// tiles and the m == 1 path use ymm code in both builds. The two tiles perform the same
+// per-element operation sequence (below), so both builds give the same bits.
 //
 // ---------------------------------------------------------------------------------------------
 // Summation order (determinism contract)
@@ -97,6 +98,30 @@ inline float relu_scalar(float x) { return x < 0.f ? 0.f : x; }  // same as max_
 // ---------------------------------------------------------------------------------------------
 // Vector traits and register tile
 // ---------------------------------------------------------------------------------------------
+#if defined(__AVX512F__)
+struct V {
+  using T = __m512;
+  static constexpr int L = 16;
+  static T load(const float* p) { return _mm512_load_ps(p); }
+  static T loadu(const float* p) { return _mm512_loadu_ps(p); }
+  static void storeu(float* p, T v) { _mm512_storeu_ps(p, v); }
+  static T zero() { return _mm512_setzero_ps(); }
+  static T bcast(const float* p) { return _mm512_set1_ps(*p); }  // vbroadcastss zmm, m32
+  static T fma(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
+  static T add(T a, T b) { return _mm512_add_ps(a, b); }
+  static T relu(T x) { return _mm512_max_ps(_mm512_setzero_ps(), x); }  // NaN in x propagates
+  // First n lanes (0 <= n <= L); masked-off lanes are neither read nor written (AVX-512 masked
+  // stores are single instructions, unlike AVX2's microcoded vmaskmovps).
+  static __mmask16 mask(int n) { return __mmask16((1u << n) - 1u); }
+  static T load_n(const float* p, int n) { return _mm512_maskz_loadu_ps(mask(n), p); }
+  static void store_n(float* p, T v, int n) { _mm512_mask_storeu_ps(p, mask(n), v); }
+};
+// 32 zmm registers: 2 x 12 = 24 accumulators + 2 A vectors + 1 broadcast = 27. Per k step: 24
+// FMAs (12 cycles at 2 zmm FMA/cycle) vs 2 loads + 12 broadcast loads; 24 independent chains
+// >= 4-cycle latency x 2 ports.
+constexpr int MRV = 2, NR = 12;
+constexpr const char* kBackend = "avx512 (zmm, tile 32x12)";
+#else
 struct V {
   using T = __m256;
   static constexpr int L = 8;
@@ -117,16 +142,18 @@ struct V {
 // 2-3 load ports); 12 independent chains >= 4-cycle latency x 2 ports.
 constexpr int MRV = 2, NR = 6;
 constexpr const char* kBackend = "avx2 (ymm, tile 16x6)";
+#endif
 
 constexpr int MR = MRV * V::L;
 
 // Cache blocking.
-//  KC: depth of one packed panel pass. The B micro-panel (KC x NR: 6 KiB for 256x6) stays in L1
-//      (32 KiB) while A micro-panels (MR x KC: 16 KiB) stream through it from L2. 256 also keeps C-tile reload traffic per FMA small (1 load+store per 256 FMAs).
+//  KC: depth of one packed panel pass. The B micro-panel (KC x NR: 6 KiB for 256x6, 12 KiB for
+//      256x12) stays in L1 (32-48 KiB) while A micro-panels (MR x KC: 16 or 32 KiB) stream through
+//      it from L2. 256 also keeps C-tile reload traffic per FMA small (1 load+store per 256 FMAs).
 //  MC: rows of the packed A block, which lives in L2 (MC x KC x 4 B = 256 KiB: half of Zen 3's
 //      512 KiB L2), leaving room for the B panel and C tiles.
 //      Multiple of MR (16). 256 also covers the common layer widths in one block.
-//  NC: columns of the packed B block (KC x NC x 4 B = 3 MiB, in L3). Multiple of NR (6).
+//  NC: columns of the packed B block (KC x NC x 4 B = 3 MiB, in L3). Multiple of NR (6 or 12).
 constexpr int KC = 256;
 constexpr int MC = 256;
 constexpr int NC = 3072;
@@ -326,8 +353,10 @@ inline void store8_n(float* p, __m256 v, int n) {  // n in [0, 8]
   }
   if (n & 1) _mm_store_ss(p, x);
 }
+#if !defined(__AVX512F__)
 inline V::T V::load_n(const float* p, int n) { return load8_n(p, n); }
 inline void V::store_n(float* p, T v, int n) { store8_n(p, v, n); }
+#endif
 
 // Transposed C tile (swapped schedule): t is the MR x NRx tile of C' in column-major order
 // (t[j*MR + i]), and C'(i, j) lives at c[j + i*ldc], i.e. each tile row i is NRx contiguous floats
@@ -418,7 +447,8 @@ __attribute__((always_inline)) inline void tile(int kc, const float* __restrict 
       for (int v = 0; v < NV; ++v) acc[v][j] = V::zero();
   }
   if constexpr (PV == 1) {
-    // Registers (AVX2, NRx = 6): 12 accumulators + MRV A vectors + 1 broadcast = 15 of 16.
+    // Registers at NRx = NR: MRV*NR accumulators + MRV A vectors + 1 broadcast (15 of 16 ymm,
+    // 27 of 32 zmm).
 #pragma GCC unroll 4
     for (int p = 0; p < kc; ++p) {
       T av[NV];

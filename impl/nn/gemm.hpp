@@ -1,7 +1,7 @@
 #pragma once
 // The network layers' matrix products (float): C = op(A) op(B) [+ C], then bias and ReLU fused
-// into the epilogue, on our own AVX2+FMA register-tiled kernel (gemm.cpp: blocking, summation
-// order). Column-major like Eigen's default, so Eigen matrices and Maps pass their data() and
+// into the epilogue, on our own register-tiled kernel, AVX-512 or AVX2+FMA as the build targets
+// (gemm.cpp: blocking, summation order; both give the same bits). Column-major like Eigen's default, so Eigen matrices and Maps pass their data() and
 // outer strides. Double-precision networks (gradient tests) stay on Eigen.
 namespace rlrepro::nn {
 
@@ -27,7 +27,8 @@ struct GemmEpilogue {
 void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
           float* C, int ldc, bool accumulate, const GemmEpilogue* ep = nullptr);
 
-// The code path of this build ("avx2 (ymm, tile 16x6)" or "portable (plain loops)"), for
+// The code path of this build ("avx512 (zmm, tile 32x12)", "avx2 (ymm, tile 16x6)" or
+// "portable (plain loops)"), for
 // benchmarks and provenance.
 const char* gemm_backend();
 

@@ -1,12 +1,14 @@
 #pragma once
 // The one place where the network layers' products choose their kernel: float goes to our GEMM
 // (nn/gemm.hpp: register-tiled, bias and ReLU fused), double (the finite-difference gradient
-// tests) to Eigen's product. Shapes: op(a) is c.rows() x k, op(b) is k x c.cols().
+// tests) to Eigen's product, and float too while a benchmark has set FloatProducts::eigen
+// (nn/float_products.hpp). Shapes: op(a) is c.rows() x k, op(b) is k x c.cols().
 #include <Eigen/Core>
 
 #include "core/error.hpp"
 #include "nn/activation.hpp"
 #include "nn/assign_product.hpp"
+#include "nn/float_products.hpp"
 #include "nn/gemm.hpp"
 #include "nn/types.hpp"
 
@@ -21,9 +23,13 @@ void matmul(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b
     fail("matmul: shapes do not fit (a ", a.rows(), "x", a.cols(), ", b ", b.rows(), "x", b.cols(), ", c ", c.rows(), "x",
          c.cols(), ")");
   if constexpr (std::is_same_v<T, float>) {
-    gemm(ta, tb, int(c.rows()), int(c.cols()), int(k), a.data(), int(a.outerStride()), b.data(), int(b.outerStride()),
-         c.data(), int(c.outerStride()), accumulate);
-  } else if (ta == Trans::no && tb == Trans::no) {
+    if (float_products() == FloatProducts::gemm) {
+      gemm(ta, tb, int(c.rows()), int(c.cols()), int(k), a.data(), int(a.outerStride()), b.data(),
+           int(b.outerStride()), c.data(), int(c.outerStride()), accumulate);
+      return;
+    }
+  }
+  if (ta == Trans::no && tb == Trans::no) {
     if (accumulate) c.noalias() += a * b;
     else assign_product<T>(c, a, b);
   } else if (ta == Trans::no) {
@@ -42,20 +48,22 @@ void matmul(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b
 template <typename T>
 void affine(const ConstMatRef<T>& w, const T* bias, const ConstMatRef<T>& x, MatRef<T> y, bool relu_after) {
   if constexpr (std::is_same_v<T, float>) {
-    if (w.rows() != y.rows() || w.cols() != x.rows() || x.cols() != y.cols())
-      fail("affine: shapes do not fit (w ", w.rows(), "x", w.cols(), ", x ", x.rows(), "x", x.cols(), ", y ", y.rows(),
-           "x", y.cols(), ")");
-    const GemmEpilogue ep{bias, relu_after};
-    gemm(Trans::no, Trans::no, int(y.rows()), int(y.cols()), int(w.cols()), w.data(), int(w.outerStride()), x.data(),
-         int(x.outerStride()), y.data(), int(y.outerStride()), false, &ep);
-  } else {
-    matmul<T>(Trans::no, w, Trans::no, x, y, false);
-    for (Eigen::Index c = 0; c < y.cols(); ++c) {
-      T* col = y.col(c).data();
-      for (Eigen::Index r = 0; r < y.rows(); ++r) {
-        const T v = col[r] + bias[r];
-        col[r] = relu_after ? nn::relu(v) : v;
-      }
+    if (float_products() == FloatProducts::gemm) {
+      if (w.rows() != y.rows() || w.cols() != x.rows() || x.cols() != y.cols())
+        fail("affine: shapes do not fit (w ", w.rows(), "x", w.cols(), ", x ", x.rows(), "x", x.cols(), ", y ",
+             y.rows(), "x", y.cols(), ")");
+      const GemmEpilogue ep{bias, relu_after};
+      gemm(Trans::no, Trans::no, int(y.rows()), int(y.cols()), int(w.cols()), w.data(), int(w.outerStride()),
+           x.data(), int(x.outerStride()), y.data(), int(y.outerStride()), false, &ep);
+      return;
+    }
+  }
+  matmul<T>(Trans::no, w, Trans::no, x, y, false);
+  for (Eigen::Index c = 0; c < y.cols(); ++c) {
+    T* col = y.col(c).data();
+    for (Eigen::Index r = 0; r < y.rows(); ++r) {
+      const T v = bias ? col[r] + bias[r] : col[r];
+      col[r] = relu_after ? nn::relu(v) : v;
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -27,6 +28,14 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
+
+// "32.9%": how much less `ours` is than `before`, to a tenth of a percent (a target of "a third"
+// must not be met by rounding).
+std::string percent_less(double ours, double before) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * (1.0 - ours / before));
+  return buf;
+}
 
 bool is_source_dir(const fs::path& p) {
   std::error_code ec;
@@ -240,7 +249,7 @@ std::string describe_plan(const Reference& ref, const GridPlan& plan, const Cost
     bool measured = false, imported = false;
   };
   std::vector<Line> lines;
-  double total = 0, todo = 0;
+  double total = 0, todo = 0, total_on_eigen = 0;
   const auto unique = plan.unique_runs();
   for (const PlannedRun* r : unique) {
     auto it = std::find_if(lines.begin(), lines.end(), [&](const Line& l) { return l.group == r->group && l.env == r->env; });
@@ -252,6 +261,7 @@ std::string describe_plan(const Reference& ref, const GridPlan& plan, const Cost
     ++it->seeds;
     const double s = r->is_imported() ? 0.0 : cost.estimate_seconds(r->spec);
     total += s;
+    if (!r->is_imported()) total_on_eigen += cost.eigen_estimate_seconds(r->spec);
     if (fs::exists(r->dir / "final.json")) ++it->done;
     else todo += s;
   }
@@ -274,6 +284,9 @@ std::string describe_plan(const Reference& ref, const GridPlan& plan, const Cost
   out << "  " << unique.size() << " runs, about " << format_duration(total) << " of single-core compute; "
       << format_duration(todo) << " still to run, about " << format_duration(todo / std::max(1, jobs)) << " with "
       << jobs << " jobs\n";
+  if (total_on_eigen > 0)
+    out << "  on Eigen's product as the layers' kernel (before nn/gemm.hpp; the table's speed-ups, cost_model.cpp): about "
+        << format_duration(total_on_eigen) << "; ours is " << percent_less(total, total_on_eigen) << " less\n";
   return out.str();
 }
 

@@ -184,8 +184,9 @@ TEST(Gemm, LayerShapesMatchTheDoubleReferenceAndTheSequentialFmaOrder) {
 
 TEST(Gemm, EdgeAndDegenerateSizes) {
   std::mt19937 rng(7);
-  for (int m : {1, 2, 7, 12, 16, 17, 33})
-    for (int n : {1, 5, 6, 7, 12, 13, 25})
+  // Around both register tiles' edges: 16 x 6 (AVX2) and 32 x 12 (AVX-512).
+  for (int m : {1, 2, 7, 12, 16, 17, 31, 32, 33, 48, 65})
+    for (int n : {1, 5, 6, 7, 11, 12, 13, 24, 25})
       for (int k : {1, 2, 7, 8, 9, 17})
         for (int t = 0; t < 4; ++t) {
           const Case c{t & 1 ? Trans::yes : Trans::no, t & 2 ? Trans::yes : Trans::no, m, n, k, int(rng() % 3),

@@ -75,3 +75,19 @@ TEST(CostModel, RatesAreKeptApartBySettings) {
   other_env.env = "Hopper-v4";
   EXPECT_FALSE(m.measured(other_env));
 }
+
+// The dry run's "on Eigen's product" total: each run's estimate (measured or from the table) times
+// its algorithm's GEMM speed-up, the table's other column.
+TEST(CostModel, TheEigenEstimateIsTheEstimateTimesTheTablesSpeedup) {
+  const rp::TableRate ddpg = rp::table_rate("ddpg");
+  EXPECT_GT(ddpg.gemm_speedup, 1.0);
+  EXPECT_DOUBLE_EQ(rp::table_steps_per_second("ddpg"), ddpg.eigen_steps_per_second * ddpg.gemm_speedup);
+  const fs::path root = rlrepro::testing::fresh_temp_dir("rlrepro_cost_eigen");
+  rp::CostModel table_only = rp::CostModel::from_runs(root);
+  const double on_eigen = 50000.0 / ddpg.eigen_steps_per_second;  // (steps / (e s)) s, to rounding
+  EXPECT_NEAR(table_only.eigen_estimate_seconds(spec(0)), on_eigen, 1e-12 * on_eigen);
+  write_run(root / "a", spec(0), "complete", 50000, 250);  // 200 steps/s measured here
+  const rp::CostModel measured = rp::CostModel::from_runs(root);
+  EXPECT_DOUBLE_EQ(measured.eigen_estimate_seconds(spec(1)), 250.0 * ddpg.gemm_speedup);
+  fs::remove_all(root);
+}

@@ -8,6 +8,7 @@
 #include "algos/common/gemm_cost.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "nn/float_products.hpp"
 #include "nn/gemm.hpp"
 
 namespace rlrepro::algos {
@@ -45,14 +46,43 @@ struct GemmBench {
       ops.push_back(std::move(op));
     }
   }
-  void run_once() {
+  static void run(Op& op) {
     using nn::Trans;
+    const auto& g = op.shape;
+    // A weight gradient (rhs transposed) accumulates, as Linear::backward does.
+    nn::gemm(g.lhs_transposed ? Trans::yes : Trans::no, g.rhs_transposed ? Trans::yes : Trans::no, g.m, g.n, g.k,
+             op.a.data(), int(op.a.rows()), op.b.data(), int(op.b.rows()), op.c.data(), g.m, g.rhs_transposed);
+  }
+  void run_once() {
+    for (auto& op : ops) run(op);
+  }
+  // Each distinct shape alone, repeated on its own operands (warm caches: an upper bound for it).
+  std::vector<GemmShapeRate> per_shape(double seconds) {
+    std::vector<GemmShapeRate> out;
     for (auto& op : ops) {
       const auto& g = op.shape;
-      // A weight gradient (rhs transposed) accumulates, as Linear::backward does.
-      nn::gemm(g.lhs_transposed ? Trans::yes : Trans::no, g.rhs_transposed ? Trans::yes : Trans::no, g.m, g.n, g.k,
-               op.a.data(), int(op.a.rows()), op.b.data(), int(op.b.rows()), op.c.data(), g.m, g.rhs_transposed);
+      auto same = [&](const GemmShapeRate& r) {
+        return r.shape.m == g.m && r.shape.n == g.n && r.shape.k == g.k && r.shape.lhs_transposed == g.lhs_transposed &&
+               r.shape.rhs_transposed == g.rhs_transposed;
+      };
+      auto it = std::find_if(out.begin(), out.end(), same);
+      if (it != out.end()) {
+        ++it->count;
+        continue;
+      }
+      double best = 1e300;
+      for (int round = 0; round < 3; ++round) {
+        int64_t n = 0;
+        const auto t0 = Clock::now();
+        do {
+          run(op);
+          ++n;
+        } while (seconds_since(t0) < seconds / 3);
+        best = std::min(best, seconds_since(t0) / double(n));
+      }
+      out.push_back({g, 1, g.flops() / best / 1e9});
     }
+    return out;
   }
 };
 
@@ -90,11 +120,12 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
   GemmBench gemm(cost, rng);
   if (costed)
     for (int k = 0; k < 5; ++k) gemm.run_once();
-  // Updates and GEMMs alternate in short chunks and the fastest chunk of each counts, so load from
+  // Updates (on our GEMM, then on Eigen's product when compared) and GEMMs alternate in short chunks and the fastest chunk of each counts, so load from
   // other processes on a shared machine hurts both figures alike instead of skewing their ratio.
   const int rounds = 5;
   const double chunk = o.seconds / rounds;
-  double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300;
+  double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300,
+         best_eigen_s = 1e300;
   for (int round = 0; round < rounds; ++round) {
     int64_t n = 0;
     auto t0 = Clock::now();
@@ -108,6 +139,16 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
     r.updates += n;
     r.seconds += s;
     best_update_s = std::min(best_update_s, s / double(n));
+    if (o.compare_eigen) {  // the same update with the layers' float products on Eigen's kernel
+      const nn::ScopedFloatProducts eigen(nn::FloatProducts::eigen);
+      n = 0;
+      t0 = Clock::now();
+      do {
+        agent->update(o.env_step, diag);
+        ++n;
+      } while (seconds_since(t0) < chunk);
+      best_eigen_s = std::min(best_eigen_s, seconds_since(t0) / double(n));
+    }
     if (!costed) continue;
     n = 0;
     t0 = Clock::now();
@@ -119,7 +160,9 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
     best_gemm_s = std::min(best_gemm_s, seconds_since(t0) / double(n));
     best_gemm_cpu = std::min(best_gemm_cpu, (thread_cpu_seconds() - c0) / double(n));
   }
+  if (costed && o.per_gemm_seconds > 0) r.per_gemm = gemm.per_shape(o.per_gemm_seconds);
   r.updates_per_s = 1.0 / best_update_s;
+  if (o.compare_eigen) r.eigen_updates_per_s = 1.0 / best_eigen_s;
   r.updates_per_cpu_s = 1.0 / best_update_cpu;
   if (costed) {
     r.flops_per_update = cost.flops();

@@ -11,8 +11,17 @@
 #include <vector>
 
 #include "algos/agent.hpp"
+#include "algos/common/gemm_cost.hpp"
 
 namespace rlrepro::algos {
+
+// One distinct GEMM shape of an update, timed alone: how many times the update performs it, and
+// its rate through nn::gemm.
+struct GemmShapeRate {
+  GemmShape shape;
+  int count = 0;
+  double gflops = 0;
+};
 
 struct UpdateBenchResult {
   int64_t updates = 0;        // update() calls timed, all rounds
@@ -25,6 +34,10 @@ struct UpdateBenchResult {
   // oversubscribed machine wall time also counts the time other processes held the core.
   double updates_per_cpu_s = 0, gflops_cpu = 0, gemm_gflops_cpu = 0;
   int gemm_count = 0;
+  // The same update with the layers' float products on Eigen's kernel (nn/float_products.hpp),
+  // timed in the same rounds; 0 unless UpdateBenchOptions::compare_eigen.
+  double eigen_updates_per_s = 0;
+  std::vector<GemmShapeRate> per_gemm;  // filled when UpdateBenchOptions::per_gemm_seconds > 0
 };
 
 struct UpdateBenchOptions {
@@ -37,6 +50,8 @@ struct UpdateBenchOptions {
   double seconds = 3.0;         // timing budget of each of the two measurements (5 rounds)
   int64_t env_step = 1000000000;  // passed to update(): beyond any start phase
   uint64_t seed = 0;
+  bool compare_eigen = false;   // also time the update on Eigen's product (the speed-up of our GEMM)
+  double per_gemm_seconds = 0;  // > 0: also time each distinct GEMM shape alone, this long in all per shape
 };
 
 using AgentFactory = std::function<std::unique_ptr<Agent>(const Space& obs, const Space& act)>;
