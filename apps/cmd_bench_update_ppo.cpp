@@ -73,7 +73,8 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
         obs = next;
       }
       const double c = since(t0);
-      const bool eigen_turn = a->eigen && iterations % 2 == 0;  // iterations 2, 4, ...: Eigen's kernel
+      // Iteration 0 warms up (on ours); iterations 2, 4, ... run on Eigen's kernel when compared.
+      const bool eigen_turn = a->eigen && iterations > 0 && iterations % 2 == 0;
       double u;
       {
         const rlrepro::nn::ScopedFloatProducts kernel(eigen_turn ? rlrepro::nn::FloatProducts::eigen
@@ -82,7 +83,7 @@ rlrepro::cli::CommandRegistrar reg("bench", 31, [](CLI::App& parent) {
         agent->update(t, diag);
         u = since(t0);
       }
-      if (iterations++ == 0) continue;  // the first iteration warms up
+      if (iterations++ == 0) continue;
       if (eigen_turn) {
         eigen_update_s += u;
         ++eigen_timed;

@@ -19,6 +19,7 @@ struct GemmShape {
   int m = 0, n = 0, k = 0;   // (m x k) * (k x n)
   bool lhs_transposed = false, rhs_transposed = false;
   double flops() const { return 2.0 * m * n * k; }
+  bool operator==(const GemmShape&) const = default;
 };
 
 struct UpdateCost {

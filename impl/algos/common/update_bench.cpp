@@ -61,11 +61,7 @@ struct GemmBench {
     std::vector<GemmShapeRate> out;
     for (auto& op : ops) {
       const auto& g = op.shape;
-      auto same = [&](const GemmShapeRate& r) {
-        return r.shape.m == g.m && r.shape.n == g.n && r.shape.k == g.k && r.shape.lhs_transposed == g.lhs_transposed &&
-               r.shape.rhs_transposed == g.rhs_transposed;
-      };
-      auto it = std::find_if(out.begin(), out.end(), same);
+      auto it = std::find_if(out.begin(), out.end(), [&](const GemmShapeRate& r) { return r.shape == g; });
       if (it != out.end()) {
         ++it->count;
         continue;
@@ -120,8 +116,9 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
   GemmBench gemm(cost, rng);
   if (costed)
     for (int k = 0; k < 5; ++k) gemm.run_once();
-  // Updates (on our GEMM, then on Eigen's product when compared) and GEMMs alternate in short chunks and the fastest chunk of each counts, so load from
-  // other processes on a shared machine hurts both figures alike instead of skewing their ratio.
+  // Updates (on our GEMM, then on Eigen's product when compared) and GEMMs alternate in short
+  // chunks and the fastest chunk of each counts, so load from other processes on a shared machine
+  // hurts all figures alike instead of skewing their ratios.
   const int rounds = 5;
   const double chunk = o.seconds / rounds;
   double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300,
