@@ -11,7 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-option(RLREPRO_NATIVE "Compile with -march=native (results are bit-identical only on one machine type anyway)" ON)
+option(RLREPRO_NATIVE "Compile with -march=native (without AVX-512 outside the GEMM kernel; see below)" ON)
 option(RLREPRO_WERROR "Treat warnings as errors" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -51,6 +51,20 @@ if(RLREPRO_WERROR)
 endif()
 if(RLREPRO_NATIVE)
   target_compile_options(rlrepro_flags INTERFACE -march=native)
+  # On an AVX-512 machine everything but the layers' GEMM kernel (impl/nn/CMakeLists.txt) is built
+  # without AVX-512: Eigen's vectorised reductions then use 8 lanes, as on an AVX2-only machine, and
+  # the GEMM's 32x12 zmm tile gives the bits of its AVX2 tile (nn/gemm.cpp). So an AVX-512 machine
+  # computes the curves of an AVX2 build instead of its own (with AVX-512 Eigen, the DQN CartPole
+  # learning test's seed 2 never passed 160, where AVX2 machines reach 500), and the run archives
+  # made on AVX2 machines stay what such a build computes.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=native")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512F\n#endif\nint main() { return 0; }"
+                            RLREPRO_NATIVE_HAS_AVX512F)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(RLREPRO_NATIVE_HAS_AVX512F)
+    target_compile_options(rlrepro_flags INTERFACE -mno-avx512f)
+  endif()
 endif()
 # Eigen's GEMM packs its blocks in a stack buffer up to this size and on the heap above it;
 # 256x256 float blocks need about 256 KiB each, so raise the limit to keep updates allocation-free.
