@@ -18,23 +18,25 @@ TableRate table_rate(const std::string& algo) {
   // batch 256 near 90 updates/s there; spac on InvertedPendulum-v4 about 200 steps/s on an idle
   // core; spac-mixture on the multi-goal worlds 300-1100 steps/s; the DQN family on MinAtar with
   // d3qn-sac-per's settings 4700-6000 steps/s.
-  // Speed-ups: our GEMM over Eigen's product, both in one binary (the switch of
-  // nn/float_products.hpp), on the 2-core AVX-512 AMD EPYC of issue 23 (FP32 peak 207-216 GFLOP/s by
-  // `rlrepro bench nn`), 2026-12-18, a shared machine whose rates drift by 10-15% within an hour
-  // (the ratio of one sitting drifts less). Off-policy learners on MuJoCo-sized problems: the median
-  // of three `bench update --papers --eigen` sittings (their runs spend ~97% of the time in updates,
-  // `bench train --algo sac --env Hopper-v4`); the others by whole runs, `bench train ... --eigen`:
-  // spac-mixture on MultiGoal-v0 (20,000 steps: 1.22; its update alone 1.14-1.20), dqn (1.19, 1.15:
-  // the mean) and d3qn (1.14, taken for dueling too) on MinAtar-Breakout-v0 with d3qn-sac-per's
-  // settings (30,000 steps), ppo on Hopper-v4 (50,000 steps: 1.00, since its runs spend 7% of the time
-  // in updates and 80% in the simulator; its update alone, `bench update-ppo --eigen`, 1.43).
-  // Algorithms not listed count as sac.
+  // Speed-ups: this build (our GEMM; on an AVX-512 machine AVX-512 in the GEMM only, see the top
+  // CMakeLists.txt) over an all-AVX-512 build on Eigen's product, on the 2-core AVX-512 AMD EPYC of
+  // issue 23 (FP32 peak 207-216 GFLOP/s by `rlrepro bench nn`), 2026-12-18, a shared machine whose
+  // rates drift by 10-15% within an hour. Each is (a) our GEMM over Eigen's product in one
+  // all-AVX-512 process (the switch of nn/float_products.hpp) times (b) this build over that one,
+  // timed alternately in one sitting. (a): off-policy learners on MuJoCo-sized problems, the median
+  // of three `bench update --papers --eigen` sittings (sac 1.53, sac-v1 1.51, sac-per 1.49, td3
+  // 1.49, ddpg 1.50, spac 1.51, eac 1.43; their runs spend ~97% of the time in updates); whole runs
+  // by `bench train ... --eigen`: spac-mixture on MultiGoal-v0 1.22, dqn 1.17 and d3qn 1.14 on
+  // MinAtar-Breakout-v0 with d3qn-sac-per's settings, ppo on Hopper-v4 1.00 (7% of its time in
+  // updates, 80% in the simulator). (b): `bench update` of sac and eac 0.96 (taken for every
+  // learner above, spac-mixture included), a whole dqn run 0.85 (its non-GEMM work, vectorised by
+  // Eigen, weighs more), ppo 1.00. Algorithms not listed count as sac.
   static const std::map<std::string, TableRate> table = {
-      {"random", {20000.0, 1.0}},      {"ppo", {2000.0, 1.00}},         {"sac", {180.0, 1.53}},
-      {"sac-v1", {150.0, 1.51}},       {"sac-per", {180.0, 1.49}},      {"spac", {200.0, 1.51}},
-      {"spac-mixture", {500.0, 1.22}}, {"eac", {90.0, 1.43}},           {"td3", {280.0, 1.49}},
-      {"ddpg", {250.0, 1.50}},         {"dqn", {5000.0, 1.17}},         {"ddqn", {5000.0, 1.17}},
-      {"dueling", {5000.0, 1.14}},     {"d3qn", {4800.0, 1.14}},
+      {"random", {20000.0, 1.0}},      {"ppo", {2000.0, 1.00}},         {"sac", {180.0, 1.47}},
+      {"sac-v1", {150.0, 1.45}},       {"sac-per", {180.0, 1.43}},      {"spac", {200.0, 1.45}},
+      {"spac-mixture", {500.0, 1.17}}, {"eac", {90.0, 1.37}},           {"td3", {280.0, 1.43}},
+      {"ddpg", {250.0, 1.44}},         {"dqn", {5000.0, 1.00}},         {"ddqn", {5000.0, 1.00}},
+      {"dueling", {5000.0, 0.97}},     {"d3qn", {4800.0, 0.97}},
   };
   const auto it = table.find(algo);
   return it == table.end() ? table.at("sac") : it->second;
