@@ -33,6 +33,8 @@ struct Dirs {
            " --reports-dir " + reports.string();
   }
   std::string flags() const { return paths() + " --jobs 2 --no-figures"; }
+  // The environment prefix of a command line: the test paper's source folder.
+  std::string source_env() const { return "RLREPRO_SOURCE_DIR=" + (root / "source").string() + " "; }
 };
 
 Dirs make_dirs(const std::string& name) {
@@ -87,7 +89,7 @@ const std::map<std::string, std::string> kExpected = {
 TEST(SequentialBudget, RunsLaterStagesOnlyForOpenComparisons) {
   if (binary().empty()) GTEST_SKIP() << "RLREPRO_BINARY not set (run through ctest)";
   const Dirs d = make_dirs("stages");
-  const std::string src = "RLREPRO_SOURCE_DIR=" + (d.root / "source").string() + " ";
+  const std::string src = d.source_env();
   std::string out;
   ASSERT_EQ(run_bounded(src + binary() + " replicate --dry-run" + d.flags(), out, 60), 0) << out;
   EXPECT_NE(out.find("cost at most 12 runs"), std::string::npos) << out;  // stages 2, 3 for both open specs
@@ -109,7 +111,7 @@ TEST(SequentialBudget, RunsLaterStagesOnlyForOpenComparisons) {
 TEST(SequentialBudget, ResumesAfterAnInterruptionAtAnyPointWithTheSameResult) {
   if (binary().empty()) GTEST_SKIP() << "RLREPRO_BINARY not set (run through ctest)";
   const Dirs d = make_dirs("resume");
-  const std::string src = "RLREPRO_SOURCE_DIR=" + (d.root / "source").string() + " ";
+  const std::string src = d.source_env();
   std::string out;
   ASSERT_EQ(run_bounded(src + binary() + " replicate" + d.flags(), out, 300), 0) << out;
   const json first = claims_of(d);
@@ -127,7 +129,7 @@ TEST(SequentialBudget, ResumesAfterAnInterruptionAtAnyPointWithTheSameResult) {
 
   // A real kill, at whatever point the replicate has reached after 0.3 s, then a rerun.
   const Dirs k = make_dirs("kill");
-  const std::string ksrc = "RLREPRO_SOURCE_DIR=" + (k.root / "source").string() + " ";
+  const std::string ksrc = k.source_env();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -151,7 +153,7 @@ TEST(SequentialBudget, ResumesAfterAnInterruptionAtAnyPointWithTheSameResult) {
 TEST(SequentialBudget, TheArchiveHoldsEveryStagesRunsAndRebuildsTheSameDecisions) {
   if (binary().empty()) GTEST_SKIP() << "RLREPRO_BINARY not set (run through ctest)";
   const Dirs d = make_dirs("archive");
-  const std::string src = "RLREPRO_SOURCE_DIR=" + (d.root / "source").string() + " ";
+  const std::string src = d.source_env();
   std::string out;
   ASSERT_EQ(run_bounded(src + binary() + " replicate" + d.flags(), out, 300), 0) << out;
   const fs::path archive = d.root / "archive";
