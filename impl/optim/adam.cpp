@@ -47,8 +47,14 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   const bool decay = config_.weight_decay != 0.0;
 
   // Whole-vector Eigen array expressions rather than one scalar loop: std::sqrt in a loop keeps
-  // GCC from vectorising (errno), and this is ~10x faster at 100k parameters while computing the
-  // same IEEE operations in the same order.
+  // GCC from vectorising (errno), and this is ~10x faster at 100k parameters. The operations are
+  // torch's, in torch's order, with one exception: in float packets Eigen's sqrt is, under its
+  // default EIGEN_FAST_MATH, the CPU's rsqrt estimate refined by one Newton step, not the IEEE
+  // square root torch takes. It differs from std::sqrt (by up to 3 ulp) in 41% of 2^20 values
+  // from 1e-8 to 4e-3 (the vector's scalar head and tail use std::sqrt). The estimate instruction
+  // is specified only to 1.5 x 2^-12 relative error, so its bits may differ between CPU vendors,
+  // and with them every curve. Building with EIGEN_FAST_MATH=0 removes both differences and
+  // changes every curve.
   auto p = params.array();
   auto m = exp_avg_.array();
   auto v = exp_avg_sq_.array();

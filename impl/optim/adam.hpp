@@ -5,6 +5,7 @@
 //   v <- beta2 v + (1 - beta2) g^2
 //   p <- p - lr / (1 - beta1^t) * m / (sqrt(v) / sqrt(1 - beta2^t) + eps)   (eps outside the sqrt)
 // Bias corrections are computed in double from the step count t, as torch does in Python.
+// The float square root is Eigen's fast one, not IEEE (adam.cpp says where and what that changes).
 // weight_decay 1e-2 is the original DDPG critic's setting (Lillicrap et al. 2016, Sec. 7).
 #include "optim/optimizer.hpp"
 

@@ -74,6 +74,8 @@ void Rmsprop<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
         p = p + neg_lr * (g / denom);  // addcdiv
       }
     };
+    // The float packets' sqrt is Eigen's EIGEN_FAST_MATH estimate, as in Adam (adam.cpp says why it
+    // matters).
     if (centered) {
       if (std::abs(one_minus_alpha) < T(0.5)) a = a + one_minus_alpha * (g - a);  // torch.lerp's two forms
       else a = g - (g - a) * (T(1) - one_minus_alpha);
