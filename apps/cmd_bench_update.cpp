@@ -3,7 +3,8 @@
 // measured FP32 peak (impl/algos/common/update_bench.hpp). --papers runs every off-policy
 // algorithm of the four papers with its own registered settings (network, batch) on a MuJoCo-sized
 // (17 observations, 6 actions) or MinAtar-sized (4 x 10 x 10, 6 actions) problem. --eigen also
-// times each update with Eigen's product as the layers' float kernel and prints the speed-up.
+// times each update with Eigen's product as the layers' float kernel and prints the speed-up. A last
+// round times the GEMM calls inside the update (nn/gemm_tally.hpp): their share of it and their rate.
 #include <cstdio>
 #include <iostream>
 
@@ -47,6 +48,12 @@ void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResu
   } else {
     std::printf("FLOPs per update: unknown (the agent does not report its GEMMs)\n");
   }
+  if (r.in_update_gemm_share > 0)
+    std::printf("inside the update (one more round, timing each nn::gemm call): its GEMMs take %.1f%% of its time, at "
+                "%.2f GFLOP/s = %.2f of peak; the other %.1f%% is the rest of the update (optimiser, activations, "
+                "losses, sampling); gemm() counted %.4g FLOPs per update\n",
+                100.0 * r.in_update_gemm_share, r.in_update_gemm_gflops, r.in_update_gemm_gflops / peak,
+                100.0 * (1.0 - r.in_update_gemm_share), r.in_update_gemm_flops_per_update);
   if (!r.per_gemm.empty()) {
     std::printf("its GEMM shapes, each alone (op m x n x k, times per update, GFLOP/s, of peak, share of the update's "
                 "GEMM FLOPs):\n");
@@ -60,6 +67,8 @@ void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResu
                 r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
   std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f peak_fraction=%.3f gemm_peak_fraction=%.3f",
               algo.c_str(), r.updates_per_s, r.gflops, r.gemm_gflops, r.gflops / peak, r.gemm_gflops / peak);
+  std::printf(" in_update_gemm_share=%.3f in_update_gemm_peak_fraction=%.3f", r.in_update_gemm_share,
+              r.in_update_gemm_gflops / peak);
   if (r.eigen_updates_per_s > 0)
     std::printf(" eigen_updates_per_s=%.2f speedup_over_eigen=%.3f", r.eigen_updates_per_s,
                 r.updates_per_s / r.eigen_updates_per_s);
@@ -99,8 +108,8 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
       const Entry entries[] = {{"sac", false},  {"sac-v1", false},        {"sac-per", false},      {"td3", false},
                                {"ddpg", false}, {"ddpg-original", false}, {"spac", false},         {"spac-mixture", false},
                                {"eac", false},  {"dqn-minatar", true},    {"d3qn-minatar", true}};
-      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s%s\n", "algo", "problem", "updates/s", "FLOP/update", "GFLOP/s",
-                  "of peak", "GEMMs", "of peak", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
+      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s %9s%s\n", "algo", "problem", "updates/s", "FLOP/update",
+                  "GFLOP/s", "of peak", "GEMMs", "of peak", "in GEMMs", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
       for (const auto& e : entries) {
         rlrepro::algos::UpdateBenchOptions opt = a->opt;
         if (e.minatar) {
@@ -108,9 +117,9 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
           opt.discrete_actions = 6;
         }
         const auto r = run_one(e.algo, {}, opt);
-        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f", e.algo, e.minatar ? "4x10x10/6" : "17/6",
+        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f %8.1f%%", e.algo, e.minatar ? "4x10x10/6" : "17/6",
                     r.updates_per_s, r.flops_per_update, r.gflops, r.gflops / peak.gflops, r.gemm_gflops,
-                    r.gemm_gflops / peak.gflops);
+                    r.gemm_gflops / peak.gflops, 100.0 * r.in_update_gemm_share);
         if (r.eigen_updates_per_s > 0)
           std::printf(" %9.1f %9.2f", r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
         std::printf("\n");

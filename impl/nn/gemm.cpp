@@ -45,12 +45,15 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <new>
 #include <utility>
+
+#include "nn/gemm_tally.hpp"
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -841,8 +844,10 @@ const char* gemm_backend() {
 #endif
 }
 
-void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
-          float* C, int ldc, bool accumulate, const GemmEpilogue* ep) {
+namespace {
+
+void gemm_untallied(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
+                    float* C, int ldc, bool accumulate, const GemmEpilogue* ep) {
   if (m <= 0 || n <= 0) return;
   const float* bias = ep ? ep->bias : nullptr;
   const bool relu = ep && ep->relu;
@@ -887,6 +892,24 @@ void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, cons
 #else
   gemm_portable(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, ep);
 #endif
+}
+
+}  // namespace
+
+void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
+          float* C, int ldc, bool accumulate, const GemmEpilogue* ep) {
+  GemmTally* tally = detail::g_gemm_tally;
+  if (!tally) {
+    gemm_untallied(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, ep);
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  gemm_untallied(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, ep);
+  tally->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (m > 0 && n > 0) {
+    tally->flops += 2.0 * m * n * std::max(k, 0);
+    ++tally->calls;
+  }
 }
 
 }  // namespace rlrepro::nn

@@ -24,6 +24,7 @@ struct GemmEpilogue {
 // Each thread has its own packing buffers (thread_local, allocated on its first call); no heap
 // allocation afterwards. C must not alias A, B or bias. Deterministic: the same binary and the
 // same values give the same bits, whatever the pointers' alignment or the leading dimensions.
+// A benchmark can count this thread's calls, their FLOPs and their time (nn/gemm_tally.hpp).
 void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
           float* C, int ldc, bool accumulate, const GemmEpilogue* ep = nullptr);
 

@@ -8,6 +8,9 @@
 //   backward, parameters   dW += dy x^T     out x in by B: 2 out in B
 //   backward, input        dx = W^T dy      in x B by out: 2 out in B  (skipped for layer 0 unless
 //                                            the input gradient is wanted)
+// Per Conv2d layer, as im2col GEMMs over its P = OH x OW output positions (nn/conv2d.cpp), with the
+// patch size K = in_channels x kernel^2 and O = out_channels:
+//   forward                O x (P B) by K;  parameters: O x K by (P B);  input: K x (P B) by O
 #include <string>
 #include <vector>
 
@@ -34,9 +37,14 @@ struct UpdateCost {
 // Appends the GEMMs of one forward pass of net on `batch` columns.
 template <typename T>
 void add_forward(const nn::Sequential<T>& net, int batch, UpdateCost& cost) {
-  for (size_t i = 0; i < net.layer_count(); ++i)
-    if (const auto* l = std::get_if<nn::Linear<T>>(&net.layer(i)))
+  for (size_t i = 0; i < net.layer_count(); ++i) {
+    if (const auto* l = std::get_if<nn::Linear<T>>(&net.layer(i))) {
       cost.gemms.push_back({l->out_features(), batch, l->in_features(), false, false});
+    } else if (const auto* c = std::get_if<nn::Conv2d<T>>(&net.layer(i))) {
+      const nn::Conv2dSpec& s = c->spec();
+      cost.gemms.push_back({s.out_channels, s.out_height() * s.out_width() * batch, s.patch_size(), false, false});
+    }
+  }
 }
 
 // Appends one backward pass: parameter gradients when `params`, input gradients when `input`
@@ -45,11 +53,18 @@ template <typename T>
 void add_backward(const nn::Sequential<T>& net, int batch, bool params, int input_rows, UpdateCost& cost) {
   bool first = true;
   for (size_t i = 0; i < net.layer_count(); ++i) {
-    const auto* l = std::get_if<nn::Linear<T>>(&net.layer(i));
-    if (!l) continue;
-    if (params) cost.gemms.push_back({l->out_features(), l->in_features(), batch, false, true});
-    const int rows = first ? input_rows : l->in_features();
-    if (rows > 0) cost.gemms.push_back({rows, batch, l->out_features(), true, false});
+    if (const auto* l = std::get_if<nn::Linear<T>>(&net.layer(i))) {
+      if (params) cost.gemms.push_back({l->out_features(), l->in_features(), batch, false, true});
+      const int rows = first ? input_rows : l->in_features();
+      if (rows > 0) cost.gemms.push_back({rows, batch, l->out_features(), true, false});
+    } else if (const auto* c = std::get_if<nn::Conv2d<T>>(&net.layer(i))) {
+      const nn::Conv2dSpec& s = c->spec();
+      const int columns = s.out_height() * s.out_width() * batch;
+      if (params) cost.gemms.push_back({s.out_channels, s.patch_size(), columns, false, true});
+      if (!first || input_rows > 0) cost.gemms.push_back({s.patch_size(), columns, s.out_channels, true, false});
+    } else {
+      continue;
+    }
     first = false;
   }
 }

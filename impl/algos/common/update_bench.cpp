@@ -10,6 +10,7 @@
 #include "core/rng.hpp"
 #include "nn/float_products.hpp"
 #include "nn/gemm.hpp"
+#include "nn/gemm_tally.hpp"
 
 namespace rlrepro::algos {
 
@@ -156,6 +157,24 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
     } while (seconds_since(t0) < chunk);
     best_gemm_s = std::min(best_gemm_s, seconds_since(t0) / double(n));
     best_gemm_cpu = std::min(best_gemm_cpu, (thread_cpu_seconds() - c0) / double(n));
+  }
+  {  // the same updates once more, timing the GEMMs inside them (gemm_tally.hpp)
+    nn::GemmTally tally;
+    int64_t n = 0;
+    const auto t0 = Clock::now();
+    {
+      const nn::ScopedGemmTally on(tally);
+      // An even number of updates: a learner that updates its actor every second step (TD3's policy
+      // delay 2; its UpdateCost lists the average) then counts exactly its average.
+      do {
+        agent->update(o.env_step, diag);
+        ++n;
+      } while (seconds_since(t0) < chunk || n % 2);
+    }
+    const double s = seconds_since(t0);
+    r.in_update_gemm_share = tally.seconds / s;
+    r.in_update_gemm_gflops = tally.seconds > 0 ? tally.flops / tally.seconds / 1e9 : 0;
+    r.in_update_gemm_flops_per_update = tally.flops / double(n);
   }
   if (costed && o.per_gemm_seconds > 0) r.per_gemm = gemm.per_shape(o.per_gemm_seconds);
   r.updates_per_s = 1.0 / best_update_s;

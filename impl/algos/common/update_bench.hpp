@@ -38,6 +38,12 @@ struct UpdateBenchResult {
   // timed in the same rounds; 0 unless UpdateBenchOptions::compare_eigen.
   double eigen_updates_per_s = 0;
   std::vector<GemmShapeRate> per_gemm;  // filled when UpdateBenchOptions::per_gemm_seconds > 0
+  // Inside the update (one more round of updates with an nn::GemmTally on): the share of its wall
+  // time spent in nn::gemm, the rate of those calls, and their FLOPs per update as counted by gemm()
+  // itself (equal to flops_per_update when the agent's UpdateCost lists every product it performs).
+  double in_update_gemm_share = 0;
+  double in_update_gemm_gflops = 0;
+  double in_update_gemm_flops_per_update = 0;
 };
 
 struct UpdateBenchOptions {

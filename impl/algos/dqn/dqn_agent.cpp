@@ -111,7 +111,6 @@ void DqnAgent::evaluation_diagnostics(Diagnostics& diag) {
 }
 
 UpdateCost DqnAgent::update_cost() const {
-  // Linear layers only (add_forward/add_backward skip the conv, whose im2col GEMM is not listed).
   UpdateCost c;
   const int B = s_.batch_size;
   const auto& net = core_.online().net();
