@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "nn/fma_peak.hpp"
 #include "train/algo_registry.hpp"
+#include "train/registered_update_bench.hpp"
 
 namespace {
 
@@ -25,15 +26,6 @@ struct BenchUpdateArgs {
   std::vector<std::string> overrides;
   rlrepro::algos::UpdateBenchOptions opt;
 };
-
-rlrepro::algos::UpdateBenchResult run_one(const std::string& algo, const std::vector<std::string>& sets,
-                                          const rlrepro::algos::UpdateBenchOptions& opt) {
-  const rlrepro::AlgoEntry& entry = rlrepro::find_algo(algo);
-  auto config = entry.make_config();
-  for (const auto& kv : sets) config->params().set_assignment(kv);
-  return rlrepro::algos::bench_update(
-      [&](const rlrepro::Space& obs, const rlrepro::Space& act) { return entry.make(*config, obs, act, 1); }, opt);
-}
 
 void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResult& r, double peak) {
   std::printf("updates: %lld in %.2f s; fastest of 5 rounds: %.1f updates/s\n", static_cast<long long>(r.updates),
@@ -101,22 +93,12 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
     const rlrepro::nn::FmaPeak peak = rlrepro::nn::measure_fma_peak();
     std::printf("single-core FP32 peak: %.1f GFLOP/s (%s)\n", peak.gflops, peak.what);
     if (a->papers) {
-      struct Entry {
-        const char* algo;
-        bool minatar;
-      };
-      const Entry entries[] = {{"sac", false},  {"sac-v1", false},        {"sac-per", false},      {"td3", false},
-                               {"ddpg", false}, {"ddpg-original", false}, {"spac", false},         {"spac-mixture", false},
-                               {"eac", false},  {"dqn-minatar", true},    {"d3qn-minatar", true}};
       std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s %9s%s\n", "algo", "problem", "updates/s", "FLOP/update",
                   "GFLOP/s", "of peak", "GEMMs", "of peak", "in GEMMs", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
-      for (const auto& e : entries) {
+      for (const auto& e : rlrepro::paper_off_policy_learners()) {
         rlrepro::algos::UpdateBenchOptions opt = a->opt;
-        if (e.minatar) {
-          opt.obs_shape = {4, 10, 10};
-          opt.discrete_actions = 6;
-        }
-        const auto r = run_one(e.algo, {}, opt);
+        if (e.minatar) rlrepro::use_minatar_problem(opt);
+        const auto r = rlrepro::bench_registered_update(e.algo, {}, opt);
         std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f %8.1f%%", e.algo, e.minatar ? "4x10x10/6" : "17/6",
                     r.updates_per_s, r.flops_per_update, r.gflops, r.gflops / peak.gflops, r.gemm_gflops,
                     r.gemm_gflops / peak.gflops, 100.0 * r.in_update_gemm_share);
@@ -137,7 +119,7 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
     }
     sets.push_back("batch_size=" + std::to_string(a->batch));
     for (const auto& kv : a->overrides) sets.push_back(kv);
-    const auto r = run_one(a->algo, sets, a->opt);
+    const auto r = rlrepro::bench_registered_update(a->algo, sets, a->opt);
     std::printf("algo %s, obs %d, act %d, hidden %s, batch %d, single thread (Eigen L2 %ld KiB)\n", a->algo.c_str(),
                 a->opt.obs_dim, a->opt.action_dim, a->hidden.c_str(), a->batch, cache.l2 / 1024);
     print_result(a->algo, r, peak.gflops);
