@@ -3,9 +3,9 @@
 // 256-256, lr 3e-4, batch 256, tau 0.005, beta 0.2, first update and end of the random phase at
 // 10,000 steps). The evaluation: 10 deterministic episodes every 1,000 steps; the test stops at the
 // first evaluation that reaches the threshold ("within N steps"). Three seeds (0, 1, 2), each its own
-// TEST so ctest -j runs them side by side; each must pass on its own. The loop mirrors
-// impl/train/trainer.cpp (random start, act, observe, update, separate eval env) and prints the
-// runtime and the diagnostics of the last 1,000 steps.
+// TEST so ctest -j runs them side by side; each must pass on its own. The runs are those of
+// `rlrepro train --algo eac` with the same settings (tests/support/learning_loop.hpp); each prints
+// its runtime and the diagnostics of the last 1,000 steps.
 #include <chrono>
 #include <cstdio>
 #include <ctime>
