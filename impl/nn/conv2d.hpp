@@ -31,6 +31,11 @@ struct Conv2dScratch {
   void resize(const Conv2dSpec& spec, int max_batch);
 };
 
+// columns (patch_size x >= OH*OW*B): column b*OH*OW + oy*OW + ox is the receptive field of that
+// output position of sample b, row c*k*k + ky*k + kx, zero where the field leaves the padded image.
+template <typename T>
+void im2col(const Conv2dSpec& spec, const ConstMatRef<T>& x, Mat<T>& columns);
+
 template <typename T>
 class Conv2d {
  public:
