@@ -1,8 +1,11 @@
 #include "optim/rmsprop.hpp"
 
 #include <cmath>
+#include <optional>
+#include <type_traits>
 
 #include "core/error.hpp"
+#include "optim/flush_denormals.hpp"
 
 namespace rlrepro::optim {
 
@@ -47,6 +50,10 @@ void Rmsprop<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
     fail("RMSprop::step: optimiser has ", n, " parameters, got params of size ", params.size(), " and grads of size ",
          grads.size());
   ++step_;
+  // float only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the
+  // double ones serve the gradient tests and keep IEEE subnormals.
+  std::optional<ScopedFlushDenormals> flush;
+  if constexpr (std::is_same_v<T, float>) flush.emplace();
   const T alpha = static_cast<T>(config_.alpha);
   const T one_minus_alpha = static_cast<T>(1.0 - config_.alpha);
   const T eps = static_cast<T>(config_.eps);
