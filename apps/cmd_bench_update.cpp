@@ -1,7 +1,7 @@
 // rlrepro bench update: updates/s of one off-policy learner, single-threaded, with its FLOPs, the
 // rate of the same shapes through the layers' GEMM alone, and both as fractions of the machine's
-// measured FP32 peak (impl/algos/common/update_bench.hpp). --papers runs every off-policy
-// algorithm of the four papers with its own registered settings (network, batch) on a MuJoCo-sized
+// FP32 peak measured between the same rounds (impl/algos/common/update_bench.hpp). --papers runs
+// every off-policy algorithm of the four papers with its own registered settings (network, batch) on a MuJoCo-sized
 // (17 observations, 6 actions) or MinAtar-sized (4 x 10 x 10, 6 actions) problem. --eigen also
 // times each update with Eigen's product as the layers' float kernel and prints the speed-up. A last
 // round times the GEMM calls inside the update (nn/gemm_tally.hpp): their share of it and their rate.
@@ -27,7 +27,11 @@ struct BenchUpdateArgs {
   rlrepro::algos::UpdateBenchOptions opt;
 };
 
-void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResult& r, double peak) {
+void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResult& r) {
+  const double peak = r.peak_gflops;
+  std::printf("peak in the same rounds (fastest of 5, between the update chunks): %.1f GFLOP/s; every fraction below is of "
+              "it\n",
+              peak);
   std::printf("updates: %lld in %.2f s; fastest of 5 rounds: %.1f updates/s\n", static_cast<long long>(r.updates),
               r.seconds, r.updates_per_s);
   if (r.flops_per_update > 0) {
@@ -59,6 +63,7 @@ void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResu
                 r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
   std::printf("algo=%s updates_per_s=%.2f gflops=%.2f gemm_gflops=%.2f peak_fraction=%.3f gemm_peak_fraction=%.3f",
               algo.c_str(), r.updates_per_s, r.gflops, r.gemm_gflops, r.gflops / peak, r.gemm_gflops / peak);
+  std::printf(" peak_gflops=%.2f", peak);
   std::printf(" in_update_gemm_share=%.3f in_update_gemm_peak_fraction=%.3f", r.in_update_gemm_share,
               r.in_update_gemm_gflops / peak);
   if (r.eigen_updates_per_s > 0)
@@ -91,17 +96,19 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
   cmd->callback([a] {
     const auto cache = rlrepro::configure_eigen_caches();
     const rlrepro::nn::FmaPeak peak = rlrepro::nn::measure_fma_peak();
-    std::printf("single-core FP32 peak: %.1f GFLOP/s (%s)\n", peak.gflops, peak.what);
+    std::printf("single-core FP32 peak: %.1f GFLOP/s (%s), before the rounds\n", peak.gflops, peak.what);
     if (a->papers) {
-      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s %9s%s\n", "algo", "problem", "updates/s", "FLOP/update",
-                  "GFLOP/s", "of peak", "GEMMs", "of peak", "in GEMMs", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
+      std::printf("(each row's fractions: of the peak measured in its own rounds, column 'peak')\n");
+      std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s %9s %7s%s\n", "algo", "problem", "updates/s", "FLOP/update",
+                  "GFLOP/s", "of peak", "GEMMs", "of peak", "in GEMMs", "peak", a->opt.compare_eigen ? "   Eigen/s ours/Eigen" : "");
       for (const auto& e : rlrepro::paper_off_policy_learners()) {
         rlrepro::algos::UpdateBenchOptions opt = a->opt;
         if (e.minatar) rlrepro::use_minatar_problem(opt);
         const auto r = rlrepro::bench_registered_update(e.algo, {}, opt);
-        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f %8.1f%%", e.algo, e.minatar ? "4x10x10/6" : "17/6",
-                    r.updates_per_s, r.flops_per_update, r.gflops, r.gflops / peak.gflops, r.gemm_gflops,
-                    r.gemm_gflops / peak.gflops, 100.0 * r.in_update_gemm_share);
+        std::printf("%-14s %-10s %10.1f %12.4g %10.2f %8.2f %10.2f %8.2f %8.1f%% %7.1f", e.algo,
+                    e.minatar ? "4x10x10/6" : "17/6", r.updates_per_s, r.flops_per_update, r.gflops,
+                    r.gflops / r.peak_gflops, r.gemm_gflops, r.gemm_gflops / r.peak_gflops,
+                    100.0 * r.in_update_gemm_share, r.peak_gflops);
         if (r.eigen_updates_per_s > 0)
           std::printf(" %9.1f %9.2f", r.eigen_updates_per_s, r.updates_per_s / r.eigen_updates_per_s);
         std::printf("\n");
@@ -122,7 +129,7 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
     const auto r = rlrepro::bench_registered_update(a->algo, sets, a->opt);
     std::printf("algo %s, obs %d, act %d, hidden %s, batch %d, single thread (Eigen L2 %ld KiB)\n", a->algo.c_str(),
                 a->opt.obs_dim, a->opt.action_dim, a->hidden.c_str(), a->batch, cache.l2 / 1024);
-    print_result(a->algo, r, peak.gflops);
+    print_result(a->algo, r);
   });
 });
 

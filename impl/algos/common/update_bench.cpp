@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "nn/float_products.hpp"
+#include "nn/fma_peak.hpp"
 #include "nn/gemm.hpp"
 #include "nn/gemm_tally.hpp"
 
@@ -117,14 +118,15 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
   GemmBench gemm(cost, rng);
   if (costed)
     for (int k = 0; k < 5; ++k) gemm.run_once();
-  // Updates (on our GEMM, then on Eigen's product when compared) and GEMMs alternate in short
-  // chunks and the fastest chunk of each counts, so load from other processes on a shared machine
-  // hurts all figures alike instead of skewing their ratios.
+  // Updates (on our GEMM, then on Eigen's product when compared), GEMMs and the FMA peak alternate
+  // in short chunks and the fastest chunk of each counts, so load from other processes on a shared
+  // machine hurts all figures alike instead of skewing their ratios.
   const int rounds = 5;
   const double chunk = o.seconds / rounds;
   double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300,
          best_eigen_s = 1e300;
   for (int round = 0; round < rounds; ++round) {
+    r.peak_gflops = std::max(r.peak_gflops, nn::measure_fma_peak(std::min(0.2, chunk), 1).gflops);
     int64_t n = 0;
     auto t0 = Clock::now();
     double c0 = thread_cpu_seconds();

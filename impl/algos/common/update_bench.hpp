@@ -44,6 +44,9 @@ struct UpdateBenchResult {
   double in_update_gemm_share = 0;
   double in_update_gemm_gflops = 0;
   double in_update_gemm_flops_per_update = 0;
+  // The machine's single-core FP32 peak (nn/fma_peak.hpp), best of one short measurement per round
+  // of the same rounds, so that the fractions of it compare figures taken under the same load.
+  double peak_gflops = 0;
 };
 
 struct UpdateBenchOptions {
