@@ -31,12 +31,21 @@ TableRate table_rate(const std::string& algo) {
   // updates, 80% in the simulator). (b): `bench update` of sac and eac 0.96 (taken for every
   // learner above, spac-mixture included), a whole dqn run 0.85 (its non-GEMM work, vectorised by
   // Eigen, weighs more), ppo 1.00. Algorithms not listed count as sac.
+  // The DQN family's then gained (c), the build of 9d1b53c (im2col with compile-time kernel size,
+  // 8a62a75; subnormals flushed in the optimiser steps, 9d1b53c) over that of 4a04f67, whole 100k-step
+  // runs on MinAtar-Breakout-v0 with d3qn-sac-per's full settings, the two builds side by side on the
+  // two cores and swapped each round (tools/ab_speed.sh, 4 rounds, 2026-12-25; the median round's
+  // speed-up, or the fastest rounds' ratio where lower): dqn 1.378, ddqn 1.453, dueling 1.357, d3qn
+  // 1.405, so their entries are (a) x (b) x (c). The same measurement of sac and eac on Hopper-v4
+  // (30k-step runs, 2 rounds: 1.012-1.026 and 0.986-1.100) is within the machine's noise, so theirs
+  // stay as they were. A 100k-step run is 1% of the paper's 10M: how the flush's share changes later
+  // in training is not measured.
   static const std::map<std::string, TableRate> table = {
       {"random", {20000.0, 1.0}},      {"ppo", {2000.0, 1.00}},         {"sac", {180.0, 1.47}},
       {"sac-v1", {150.0, 1.45}},       {"sac-per", {180.0, 1.43}},      {"spac", {200.0, 1.45}},
       {"spac-mixture", {500.0, 1.17}}, {"eac", {90.0, 1.37}},           {"td3", {280.0, 1.43}},
-      {"ddpg", {250.0, 1.44}},         {"dqn", {5000.0, 1.00}},         {"ddqn", {5000.0, 1.00}},
-      {"dueling", {5000.0, 0.97}},     {"d3qn", {4800.0, 0.97}},
+      {"ddpg", {250.0, 1.44}},         {"dqn", {5000.0, 1.38}},         {"ddqn", {5000.0, 1.45}},
+      {"dueling", {5000.0, 1.32}},     {"d3qn", {4800.0, 1.36}},
   };
   const auto it = table.find(algo);
   return it == table.end() ? table.at("sac") : it->second;
