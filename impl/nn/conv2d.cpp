@@ -21,14 +21,15 @@ void Conv2dSpec::validate() const {
 namespace {
 
 // One receptive field wholly inside the image, as C*K rows of K contiguous values; K known at
-// compile time so each row is a few moves instead of a counted loop (the loop was a quarter of a
-// MinAtar DQN run's time in `perf record`).
-template <int K, typename T>
-void copy_inner_field(T* col, const T* img, int C, int H, int W, int y0, int x0) {
+// compile time (KC > 0) so each row is a few moves instead of a counted loop (the loop was a quarter
+// of a MinAtar DQN run's time in `perf record`); KC = 0 takes K at run time.
+template <int KC, typename T>
+void copy_inner_field(T* col, const T* img, int C, int H, int W, int K, int y0, int x0) {
+  const int k = KC > 0 ? KC : K;
   for (int c = 0; c < C; ++c)
-    for (int ky = 0; ky < K; ++ky) {
+    for (int ky = 0; ky < k; ++ky) {
       const T* row = img + (c * H + y0 + ky) * W + x0;
-      for (int kx = 0; kx < K; ++kx) *col++ = row[kx];
+      for (int kx = 0; kx < k; ++kx) *col++ = row[kx];
     }
 }
 
@@ -53,17 +54,12 @@ void copy_inner_field_3(T* col, const T* img, int C, int H, int W, int y0, int x
 template <typename T>
 void copy_inner_field_any(T* col, const T* img, int C, int H, int W, int K, int y0, int x0) {
   switch (K) {
-    case 1: return copy_inner_field<1>(col, img, C, H, W, y0, x0);
-    case 2: return copy_inner_field<2>(col, img, C, H, W, y0, x0);
+    case 1: return copy_inner_field<1>(col, img, C, H, W, K, y0, x0);
+    case 2: return copy_inner_field<2>(col, img, C, H, W, K, y0, x0);
     case 3: return copy_inner_field_3(col, img, C, H, W, y0, x0);
-    case 4: return copy_inner_field<4>(col, img, C, H, W, y0, x0);
-    case 5: return copy_inner_field<5>(col, img, C, H, W, y0, x0);
-    default:
-      for (int c = 0; c < C; ++c)
-        for (int ky = 0; ky < K; ++ky) {
-          const T* row = img + (c * H + y0 + ky) * W + x0;
-          for (int kx = 0; kx < K; ++kx) *col++ = row[kx];
-        }
+    case 4: return copy_inner_field<4>(col, img, C, H, W, K, y0, x0);
+    case 5: return copy_inner_field<5>(col, img, C, H, W, K, y0, x0);
+    default: return copy_inner_field<0>(col, img, C, H, W, K, y0, x0);
   }
 }
 

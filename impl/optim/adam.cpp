@@ -1,7 +1,6 @@
 #include "optim/adam.hpp"
 
 #include <cmath>
-#include <optional>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -39,8 +38,7 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   ++step_;
   // float only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the
   // double ones serve the gradient tests and keep IEEE subnormals.
-  std::optional<ScopedFlushDenormals> flush;
-  if constexpr (std::is_same_v<T, float>) flush.emplace();
+  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   const double bias_correction1 = 1.0 - std::pow(config_.beta1, static_cast<double>(step_));
   const double bias_correction2 = 1.0 - std::pow(config_.beta2, static_cast<double>(step_));
   // Scalars enter torch's float kernels cast to the tensor's type; so they do here.

@@ -34,12 +34,13 @@ inline bool g_flush_denormals = true;
 class ScopedFlushDenormals {
  public:
 #if defined(__SSE__)
-  ScopedFlushDenormals() : saved_(_mm_getcsr()) {
-    if (detail::g_flush_denormals) _mm_setcsr(saved_ | kFlushToZero | kDenormalsAreZero);
+  // enable == false leaves the mode alone (e.g. for double optimisers).
+  explicit ScopedFlushDenormals(bool enable = true) : saved_(_mm_getcsr()) {
+    if (enable && detail::g_flush_denormals) _mm_setcsr(saved_ | kFlushToZero | kDenormalsAreZero);
   }
   ~ScopedFlushDenormals() { _mm_setcsr(saved_); }
 #else
-  ScopedFlushDenormals() = default;
+  explicit ScopedFlushDenormals(bool = true) {}
 #endif
   ScopedFlushDenormals(const ScopedFlushDenormals&) = delete;
   ScopedFlushDenormals& operator=(const ScopedFlushDenormals&) = delete;

@@ -1,7 +1,6 @@
 #include "optim/rmsprop.hpp"
 
 #include <cmath>
-#include <optional>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -52,8 +51,7 @@ void Rmsprop<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   ++step_;
   // float only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the
   // double ones serve the gradient tests and keep IEEE subnormals.
-  std::optional<ScopedFlushDenormals> flush;
-  if constexpr (std::is_same_v<T, float>) flush.emplace();
+  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   const T alpha = static_cast<T>(config_.alpha);
   const T one_minus_alpha = static_cast<T>(1.0 - config_.alpha);
   const T eps = static_cast<T>(config_.eps);
