@@ -36,9 +36,6 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
     fail("Adam::step: optimiser has ", n, " parameters, got params of size ", params.size(), " and grads of size ",
          grads.size());
   ++step_;
-  // float only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the
-  // double ones serve the gradient tests and keep IEEE subnormals.
-  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   const double bias_correction1 = 1.0 - std::pow(config_.beta1, static_cast<double>(step_));
   const double bias_correction2 = 1.0 - std::pow(config_.beta2, static_cast<double>(step_));
   // Scalars enter torch's float kernels cast to the tensor's type; so they do here.
@@ -60,6 +57,10 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   // is specified only to 1.5 x 2^-12 relative error, so its bits may differ between CPU vendors,
   // and with them every curve. Building with EIGEN_FAST_MATH=0 removes both differences and
   // changes every curve.
+  // Subnormals flushed from here to the end of the step (the scalars above, bias corrections
+  // included, stay IEEE), for float only: the networks' optimisers (flush_denormals.hpp says why
+  // and what it changes); the double ones serve the gradient tests and keep IEEE subnormals.
+  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   auto p = params.array();
   auto m = exp_avg_.array();
   auto v = exp_avg_sq_.array();

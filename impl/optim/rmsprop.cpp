@@ -49,9 +49,6 @@ void Rmsprop<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
     fail("RMSprop::step: optimiser has ", n, " parameters, got params of size ", params.size(), " and grads of size ",
          grads.size());
   ++step_;
-  // float only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the
-  // double ones serve the gradient tests and keep IEEE subnormals.
-  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   const T alpha = static_cast<T>(config_.alpha);
   const T one_minus_alpha = static_cast<T>(1.0 - config_.alpha);
   const T eps = static_cast<T>(config_.eps);
@@ -65,6 +62,10 @@ void Rmsprop<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   // Whole-vector Eigen array expressions, as in adam.cpp (a scalar loop with std::sqrt does not
   // vectorise). The denominator is recomputed inside the parameter update instead of being stored,
   // so no scratch vector is needed; it is the same arithmetic.
+  // Subnormals flushed from here to the end of the step (the scalars above stay IEEE), for float
+  // only: the networks' optimisers (flush_denormals.hpp says why and what it changes); the double
+  // ones serve the gradient tests and keep IEEE subnormals.
+  const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   auto p = params.array();
   auto v = square_avg_.array();
   auto a = grad_avg_.array();
