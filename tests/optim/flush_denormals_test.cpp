@@ -98,16 +98,28 @@ TEST(FlushDenormals, IeeeArithmeticLeavesADecayingMomentSubnormalForever) {
 }
 
 TEST(FlushDenormals, TheScopeRestoresTheCallersMode) {
+  // The mode is MXCSR's control bits; bits 0-5 are sticky exception flags that any arithmetic may
+  // raise (the step's scalars set the inexact flag), so they are left out of the comparison.
+  constexpr unsigned kFlags = 0x3Fu;
   const unsigned before = _mm_getcsr();
   {
     ScopedFlushDenormals flush;
     EXPECT_EQ(_mm_getcsr() & 0x8040u, 0x8040u);
+    ScopedFlushDenormals nested(false);  // enable == false leaves the mode alone
+    EXPECT_EQ(_mm_getcsr() & 0x8040u, 0x8040u);
   }
-  EXPECT_EQ(_mm_getcsr(), before);
+  EXPECT_EQ(_mm_getcsr() & ~kFlags, before & ~kFlags);
+  {
+    ScopedFlushDenormals off(false);
+    EXPECT_EQ(_mm_getcsr() & ~kFlags, before & ~kFlags);
+  }
   Adam<float> adam(4);
   VectorF p = VectorF::Ones(4), g = VectorF::Ones(4);
   adam.step(p, g);
-  EXPECT_EQ(_mm_getcsr(), before);
+  EXPECT_EQ(_mm_getcsr() & ~kFlags, before & ~kFlags);
+  Rmsprop<float> rmsprop(4);
+  rmsprop.step(p, g);
+  EXPECT_EQ(_mm_getcsr() & ~kFlags, before & ~kFlags);
 }
 
 }  // namespace
