@@ -12,7 +12,6 @@
 #include "command_registry.hpp"
 #include "core/cpu_cache.hpp"
 #include "core/error.hpp"
-#include "nn/fma_peak.hpp"
 #include "train/algo_registry.hpp"
 #include "train/registered_update_bench.hpp"
 
@@ -29,9 +28,9 @@ struct BenchUpdateArgs {
 
 void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResult& r) {
   const double peak = r.peak_gflops;
-  std::printf("peak in the same rounds (fastest of 5, between the update chunks): %.1f GFLOP/s; every fraction below is of "
-              "it\n",
-              peak);
+  std::printf("single-core FP32 peak in the same rounds (%s, fastest of 5, between the update chunks): %.1f GFLOP/s; "
+              "every fraction below is of it\n",
+              r.peak_what, peak);
   std::printf("updates: %lld in %.2f s; fastest of 5 rounds: %.1f updates/s\n", static_cast<long long>(r.updates),
               r.seconds, r.updates_per_s);
   if (r.flops_per_update > 0) {
@@ -95,8 +94,6 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
                 "--batch)");
   cmd->callback([a] {
     const auto cache = rlrepro::configure_eigen_caches();
-    const rlrepro::nn::FmaPeak peak = rlrepro::nn::measure_fma_peak();
-    std::printf("single-core FP32 peak: %.1f GFLOP/s (%s), before the rounds\n", peak.gflops, peak.what);
     if (a->papers) {
       std::printf("(each row's fractions: of the peak measured in its own rounds, column 'peak')\n");
       std::printf("%-14s %-10s %10s %12s %10s %8s %10s %8s %9s %7s%s\n", "algo", "problem", "updates/s", "FLOP/update",

@@ -126,7 +126,9 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
   double best_update_s = 1e300, best_gemm_s = 1e300, best_update_cpu = 1e300, best_gemm_cpu = 1e300,
          best_eigen_s = 1e300;
   for (int round = 0; round < rounds; ++round) {
-    r.peak_gflops = std::max(r.peak_gflops, nn::measure_fma_peak(std::min(0.2, chunk), 1).gflops);
+    const nn::FmaPeak peak = nn::measure_fma_peak(std::min(0.2, chunk), 1);
+    r.peak_gflops = std::max(r.peak_gflops, peak.gflops);
+    r.peak_what = peak.what;
     int64_t n = 0;
     auto t0 = Clock::now();
     double c0 = thread_cpu_seconds();

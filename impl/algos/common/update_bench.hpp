@@ -47,6 +47,7 @@ struct UpdateBenchResult {
   // The machine's single-core FP32 peak (nn/fma_peak.hpp), best of one short measurement per round
   // of the same rounds, so that the fractions of it compare figures taken under the same load.
   double peak_gflops = 0;
+  const char* peak_what = "";  // the FMA loop measured (nn::FmaPeak::what)
 };
 
 struct UpdateBenchOptions {
