@@ -1,4 +1,4 @@
-rlrepro_module(envs DEPS rlrepro_core rlrepro_mujoco rlrepro_render PNG::PNG ${OSMESA_LIBRARY})
+rlrepro_module(envs DEPS rlrepro_core rlrepro_mujoco rlrepro_render PNG::PNG)
 
 # The MuJoCo models ship inside the binary: every assets/*.xml becomes a byte array in a generated
 # source file, regenerated whenever an asset (or the script) changes.

@@ -1,6 +1,7 @@
 #include "render/mujoco_renderer.hpp"
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cstring>
@@ -12,6 +13,41 @@
 namespace rlrepro {
 
 namespace {
+
+// OSMesa is opened on the first render, not linked: linking it makes the dynamic loader map and
+// relocate it and its LLVM on every start of every process (31 ms measured here: 36 ms for a
+// program linking MuJoCo and OSMesa against 5 ms for MuJoCo alone), and training runs, tests and
+// benchmarks never render. RTLD_GLOBAL, because MuJoCo's GL loader finds the GL functions of the
+// current context through the OSMesa it looks up by name, as it did when the library was linked.
+struct OsMesa {
+  decltype(&OSMesaCreateContextExt) create_context_ext = nullptr;
+  decltype(&OSMesaMakeCurrent) make_current = nullptr;
+  decltype(&OSMesaDestroyContext) destroy_context = nullptr;
+
+  static const OsMesa& get() {
+    static const OsMesa api = open();
+    return api;
+  }
+
+ private:
+  static OsMesa open() {
+    // The runtime package's name first, then the development link found at configure time.
+    void* lib = nullptr;
+    for (const char* name : {"libOSMesa.so.8", RLREPRO_OSMESA_LIBRARY, "libOSMesa.so"})
+      if ((lib = dlopen(name, RTLD_NOW | RTLD_GLOBAL))) break;
+    if (!lib) fail("render: cannot open OSMesa (libOSMesa.so.8; Debian package libosmesa6): ", dlerror());
+    OsMesa api;
+    api.create_context_ext = reinterpret_cast<decltype(&OSMesaCreateContextExt)>(symbol(lib, "OSMesaCreateContextExt"));
+    api.make_current = reinterpret_cast<decltype(&OSMesaMakeCurrent)>(symbol(lib, "OSMesaMakeCurrent"));
+    api.destroy_context = reinterpret_cast<decltype(&OSMesaDestroyContext)>(symbol(lib, "OSMesaDestroyContext"));
+    return api;
+  }
+  static void* symbol(void* lib, const char* name) {
+    void* f = dlsym(lib, name);
+    if (!f) fail("render: OSMesa has no ", name);
+    return f;
+  }
+};
 
 // The process-wide software GL context. MuJoCo draws into its own offscreen framebuffer object,
 // so the OSMesa colour buffer only has to exist; it is grown when a larger frame is asked for.
@@ -25,13 +61,13 @@ class GlContext {
 
   void make_current(int width, int height) {
     if (!ctx_) {
-      ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+      ctx_ = OsMesa::get().create_context_ext(OSMESA_RGBA, 24, 8, 0, nullptr);
       if (!ctx_) fail("render: OSMesaCreateContextExt failed (no software GL available)");
     }
     width = std::max(width, width_);
     height = std::max(height, height_);
     if (width != width_ || height != height_) buffer_.assign(size_t(width) * height * 4, 0);
-    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
+    if (!OsMesa::get().make_current(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
       fail("render: OSMesaMakeCurrent failed for a ", width, "x", height, " buffer");
     width_ = width;
     height_ = height;
@@ -40,7 +76,7 @@ class GlContext {
  private:
   GlContext() = default;
   ~GlContext() {
-    if (ctx_) OSMesaDestroyContext(ctx_);
+    if (ctx_) OsMesa::get().destroy_context(ctx_);
   }
   std::mutex mutex_;
   OSMesaContext ctx_ = nullptr;
