@@ -23,6 +23,7 @@
 //     c = accumulate ? C_old[i,j] : 0
 //     for l = 0, 1, ..., k-1:  c = fma(opA(i,l), opB(l,j), c)        (one rounding per step)
 //     if ep: c = c + bias[i];  if relu: c = (c < 0 ? 0 : c)            (NaN propagates)
+//     if mask: c = (mask[i,j] > 0 ? c : +0)        (a select: the kept values' bits are untouched)
 // i.e. a strictly sequential FMA chain over l, exactly as a naive loop with std::fma would do it.
 // KC blocking does not change it: between K blocks the partial sum is stored to C and re-loaded
 // as the start of the next chain, which is exact. Packing or not, normal or swapped schedule
@@ -113,6 +114,10 @@ struct V {
   static T fma(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
   static T add(T a, T b) { return _mm512_add_ps(a, b); }
   static T relu(T x) { return _mm512_max_ps(_mm512_setzero_ps(), x); }  // NaN in x propagates
+  // x where y > 0, else +0 (y NaN: +0), the select of activation_backward.
+  static T keep_where_positive(T x, T y) {
+    return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(y, _mm512_setzero_ps(), _CMP_GT_OQ), x);
+  }
   // First n lanes (0 <= n <= L); masked-off lanes are neither read nor written (AVX-512 masked
   // stores are single instructions, unlike AVX2's microcoded vmaskmovps).
   static __mmask16 mask(int n) { return __mmask16((1u << n) - 1u); }
@@ -136,6 +141,8 @@ struct V {
   static T fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
   static T add(T a, T b) { return _mm256_add_ps(a, b); }
   static T relu(T x) { return _mm256_max_ps(_mm256_setzero_ps(), x); }  // NaN in x propagates
+  // x where y > 0, else +0 (y NaN: +0), the select of activation_backward.
+  static T keep_where_positive(T x, T y) { return _mm256_and_ps(x, _mm256_cmp_ps(y, _mm256_setzero_ps(), _CMP_GT_OQ)); }
   // First n lanes (0 <= n <= L); masked-off lanes are neither read nor written.
   static T load_n(const float* p, int n);
   static void store_n(float* p, T v, int n);
@@ -407,14 +414,16 @@ inline void load_tile_transposed(float* t, const float* c, long ldc, int mr) {
 // accumulators would be too few independent FMA chains (need >= 4-cycle latency x 2 ports = 8).
 // Rows >= mr (m edge) are neither loaded nor stored (their packed A rows are zero).
 // kTransC: C' is the transpose of the real C (swapped schedule); bias is then per column of C'.
+// kMask (normal schedule only): the ReLU-backward mask, laid out like C (mask + j*ldm).
 // ---------------------------------------------------------------------------------------------
-enum : unsigned { kLoadC = 1, kBias = 2, kRelu = 4 };
+enum : unsigned { kLoadC = 1, kBias = 2, kRelu = 4, kMask = 8 };
 
 template <int PV, int NRx, int kBMode, bool kTransC>
 __attribute__((always_inline)) inline void tile(int kc, const float* __restrict a, long as,
                                                 long a_ps, const float* __restrict b, long bs,
                                                 float* __restrict c, long ldc, int mr,
-                                                unsigned flags, const float* __restrict bias) {
+                                                unsigned flags, const float* __restrict bias,
+                                                const float* __restrict mask, long ldm) {
   using T = typename V::T;
   constexpr int L = V::L;
   constexpr int NV = PV * MRV;   // row vectors in the tile
@@ -508,6 +517,20 @@ __attribute__((always_inline)) inline void tile(int kc, const float* __restrict 
 #pragma GCC unroll 8
       for (int v = 0; v < NV; ++v) acc[v][j] = V::relu(acc[v][j]);
   }
+  if constexpr (!kTransC) {
+    if (flags & kMask) {
+      const float* mj = mask;
+#pragma GCC unroll 16
+      for (int j = 0; j < NRx; ++j) {
+#pragma GCC unroll 8
+        for (int v = 0; v < NV; ++v) {
+          const T y = (mr == ROWS) ? V::loadu(mj + v * L) : V::load_n(mj + v * L, std::clamp(mr - v * L, 0, L));
+          acc[v][j] = V::keep_where_positive(acc[v][j], y);
+        }
+        mj += ldm;
+      }
+    }
+  }
   if constexpr (kTransC) {
     alignas(64) float t[ROWS * NRx];
 #pragma GCC unroll 16
@@ -544,40 +567,45 @@ template <int NRx, int kBMode, bool kTransC>
 __attribute__((noinline)) void kernel(int kc, const float* a0, long as, long a_ps, int n_full,
                                       const float* a_edge, int mr_edge, const float* b, long bs,
                                       long b_ps, int n_jr, float* c0, long ldc, unsigned flags,
-                                      const float* bias0) {
+                                      const float* bias0, const float* mask0, long ldm) {
   const long c_ps = kTransC ? MR * ldc : MR;  // next row panel of C'
   const long c_js = kTransC ? NRx : NRx * ldc;  // next column panel of C'
   const long bias_ps = (kTransC || !(flags & kBias)) ? 0 : MR;
   const long bias_js = (kTransC && (flags & kBias)) ? NRx : 0;
+  const long mask_ps = (flags & kMask) ? MR : 0, mask_js = (flags & kMask) ? NRx * ldm : 0;
   for (int jr = 0; jr < n_jr; ++jr) {
     const float* a = a0;
     float* c = c0;
     const float* bias = bias0;
+    const float* mask = mask0;
     int q = 0;
     if constexpr (NRx * MRV < 8) {
       for (; q + 2 <= n_full; q += 2) {
-        tile<2, NRx, kBMode, kTransC>(kc, a, as, a_ps, b, bs, c, ldc, 2 * MR, flags, bias);
+        tile<2, NRx, kBMode, kTransC>(kc, a, as, a_ps, b, bs, c, ldc, 2 * MR, flags, bias, mask, ldm);
         a += 2 * a_ps;
         c += 2 * c_ps;
         bias += 2 * bias_ps;
+        mask += 2 * mask_ps;
       }
     }
     for (; q < n_full; ++q) {
-      tile<1, NRx, kBMode, kTransC>(kc, a, as, a_ps, b, bs, c, ldc, MR, flags, bias);
+      tile<1, NRx, kBMode, kTransC>(kc, a, as, a_ps, b, bs, c, ldc, MR, flags, bias, mask, ldm);
       a += a_ps;
       c += c_ps;
       bias += bias_ps;
+      mask += mask_ps;
     }
     if (mr_edge)
-      tile<1, NRx, kBMode, kTransC>(kc, a_edge, MR, 0, b, bs, c, ldc, mr_edge, flags, bias);
+      tile<1, NRx, kBMode, kTransC>(kc, a_edge, MR, 0, b, bs, c, ldc, mr_edge, flags, bias, mask, ldm);
     b += b_ps;
     c0 += c_js;
     bias0 += bias_js;
+    mask0 += mask_js;
   }
 }
 
 using KernelFn = void (*)(int, const float*, long, long, int, const float*, int, const float*,
-                          long, long, int, float*, long, unsigned, const float*);
+                          long, long, int, float*, long, unsigned, const float*, const float*, long);
 template <int kBMode, bool kTransC, int... I>
 constexpr std::array<KernelFn, NR> make_kernels(std::integer_sequence<int, I...>) {
   return {{&kernel<I + 1, kBMode, kTransC>...}};
@@ -607,6 +635,8 @@ struct Problem {
   bool accumulate;
   const float* bias;  // nullptr, or per C' row (normal) / per C' column (swapped)
   bool relu;
+  const float* mask;  // nullptr, or the ReLU-backward mask laid out like C (normal schedule only)
+  long ldm;
 };
 
 // Whether each operand is read in place (no packing). A in place needs A'.rs == 1 (MR-vector
@@ -627,6 +657,7 @@ void run_problem(const Problem& P, Plan plan) {
       unsigned flags = (P.accumulate || !first) ? kLoadC : 0u;
       if (last && P.bias) flags |= kBias;
       if (last && P.relu) flags |= kRelu;
+      if (last && P.mask) flags |= kMask;
       if (!plan.direct_b)  // pack B'(pc:pc+kc, jc:jc+nc) into NR-wide micro-panels
         pack_block<NR>(buf.b, P.B.p + long(pc) * P.B.rs + long(jc) * P.B.cs, kc, nc, P.B.cs,
                        P.B.rs);
@@ -668,8 +699,9 @@ void run_problem(const Problem& P, Plan plan) {
           }
           float* c = P.trans_c ? P.C + j0 + long(ic) * P.ldc : P.C + ic + long(j0) * P.ldc;
           const float* bias = (flags & kBias) ? P.bias + (P.trans_c ? j0 : ic) : nullptr;
+          const float* mask = (flags & kMask) ? P.mask + ic + long(j0) * P.ldm : nullptr;
           kKernels[b_mode][P.trans_c][nr - 1](kc, ap, as, a_ps, n_full, a_edge, mr_edge, bp, bs,
-                                               b_ps, n_jr, c, P.ldc, flags, bias);
+                                               b_ps, n_jr, c, P.ldc, flags, bias, mask, P.ldm);
           jr += n_jr * nr;
         }
       }
@@ -846,11 +878,21 @@ const char* gemm_backend() {
 
 namespace {
 
+// The mask of the epilogue as a pass of its own, where the kernel does not fuse it (the m == 1
+// row, k == 0, the swapped schedule, the portable build): the same select, so the same bits.
+void apply_mask(int m, int n, float* C, long ldc, const float* mask, long ldm) {
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i)
+      if (!(mask[i + j * ldm] > 0.f)) C[i + j * ldc] = 0.f;
+}
+
 void gemm_untallied(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, const float* B, int ldb,
                     float* C, int ldc, bool accumulate, const GemmEpilogue* ep) {
   if (m <= 0 || n <= 0) return;
   const float* bias = ep ? ep->bias : nullptr;
   const bool relu = ep && ep->relu;
+  const float* mask = ep ? ep->mask : nullptr;
+  const long ldm = ep ? ep->ldmask : 0;
   if (k <= 0) {
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < m; ++i) {
@@ -860,6 +902,7 @@ void gemm_untallied(Trans ta, Trans tb, int m, int n, int k, const float* A, int
         C[i + long(j) * ldc] = v;
       }
     }
+    if (mask) apply_mask(m, n, C, ldc, mask, ldm);
     return;
   }
 #if RLREPRO_GEMM_SIMD
@@ -868,6 +911,7 @@ void gemm_untallied(Trans ta, Trans tb, int m, int n, int k, const float* A, int
   const View b = (tb == Trans::no) ? View{B, 1, ldb} : View{B, ldb, 1};
   if (m == 1 && (tb == Trans::yes || k <= MC * KC)) {
     gemm_row(n, k, A, a.cs, B, ldb, tb == Trans::yes, C, ldc, accumulate, bias, relu);
+    if (mask) apply_mask(m, n, C, ldc, mask, ldm);
     return;
   }
   // Normal schedule: vectors along m (C columns). Swapped: C^T = op(B)^T op(A)^T, vectors along
@@ -882,15 +926,19 @@ void gemm_untallied(Trans ta, Trans tb, int m, int n, int k, const float* A, int
   for (Problem* P : {&Pn, &Ps}) {
     P->C = C, P->ldc = ldc, P->accumulate = accumulate, P->bias = bias, P->relu = relu;
   }
+  Pn.mask = mask, Pn.ldm = ldm, Ps.mask = nullptr, Ps.ldm = 0;
   const Plan pn = choose_plan(Pn), ps = choose_plan(Ps);
   bool swap = estimate(Ps, ps) < estimate(Pn, pn);
   if (g_force_plan >= 0) swap = (g_force_plan & 4) != 0;
-  if (swap)
+  if (swap) {
     run_problem(Ps, ps);
-  else
+    if (mask) apply_mask(m, n, C, ldc, mask, ldm);
+  } else {
     run_problem(Pn, pn);
+  }
 #else
   gemm_portable(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, ep);
+  if (mask) apply_mask(m, n, C, ldc, mask, ldm);
 #endif
 }
 

@@ -7,19 +7,24 @@ namespace rlrepro::nn {
 
 enum class Trans { no, yes };
 
-// Applied after the full K sum: C[i,j] = relu?(C[i,j] + bias[i]). bias (m values) may be null,
-// relu may be used without bias.
+// Applied after the full K sum: C[i,j] = relu?(C[i,j] + bias[i]), then, where mask is set,
+// C[i,j] = mask[i + j*ldmask] > 0 ? C[i,j] : +0 (a ReLU's backward fused into the product that
+// gives its output's gradient: mask is the ReLU's output y, m x n; NaN in y gives 0, as
+// activation_backward). bias (m values) and mask may be null, relu may be used without bias.
 struct GemmEpilogue {
   const float* bias = nullptr;
   bool relu = false;
+  const float* mask = nullptr;
+  int ldmask = 0;
 };
 
 // C (m x n, leading dim ldc) = op(A) * op(B)            when accumulate == false
 // C                          = C + op(A) * op(B)        when accumulate == true
-// then, if ep: C[i,j] = relu?(C[i,j] + bias[i]).
+// then, if ep: C[i,j] = relu?(C[i,j] + bias[i]), and the mask (above).
 // op(A) is m x k; A is stored m x k (lda >= m) when ta == Trans::no, k x m (lda >= k) when yes.
 // op(B) is k x n; B is stored k x n (ldb >= k) when tb == Trans::no, n x k (ldb >= n) when yes.
 // k == 0 gives C = 0 (or C unchanged when accumulate) before the epilogue. m, n <= 0: no-op.
+// The mask may not alias C.
 //
 // Each thread has its own packing buffers (thread_local, allocated on its first call); no heap
 // allocation afterwards. C must not alias A, B or bias. Deterministic: the same binary and the

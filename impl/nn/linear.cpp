@@ -50,6 +50,14 @@ void Linear<T>::backward(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatR
   if (dx) matmul<T>(Trans::yes, weight, Trans::no, dy, *dx, false);
 }
 
+template <typename T>
+void Linear<T>::backward_through_relu(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T> dx) {
+  matmul<T>(Trans::no, dy, Trans::yes, x, weight_grad, true);
+  bias_grad += dy.rowwise().sum();
+  // x is the ReLU's output: the layer's input.
+  matmul_relu_backward<T>(Trans::yes, weight, Trans::no, dy, x, dx);
+}
+
 template class Linear<float>;
 template class Linear<double>;
 

@@ -31,6 +31,10 @@ class Linear {
   void forward_relu(const ConstMatRef<T>& x, MatRef<T> y) const;
   // dW += dy x^T, db += sum over the batch of dy; and dx = W^T dy when dx != nullptr. No allocation.
   void backward(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T>* dx);
+  // The same where x is the output of a ReLU, with dx the gradient below that ReLU:
+  // dx = (W^T dy) where x > 0, else 0 - backward() then the ReLU's backward, the ReLU's select
+  // fused into the product (for float, in the GEMM's epilogue). The same bits.
+  void backward_through_relu(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T> dx);
 
   MatMap<T> weight{nullptr, 0, 0}, weight_grad{nullptr, 0, 0};
   VecMap<T> bias{nullptr, 0}, bias_grad{nullptr, 0};

@@ -44,6 +44,32 @@ void matmul(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b
   }
 }
 
+// c = op(a) op(b) where relu_y > 0, else 0: the gradient below a ReLU whose output is relu_y,
+// i.e. matmul followed by activation_backward(ReLU, relu_y, c, c), with the select fused into the
+// product's epilogue for float (one pass less over c; the same bits).
+template <typename T>
+void matmul_relu_backward(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b,
+                          const ConstMatRef<T>& relu_y, MatRef<T> c) {
+  if (relu_y.rows() != c.rows() || relu_y.cols() != c.cols())
+    fail("matmul_relu_backward: the ReLU's output is ", relu_y.rows(), "x", relu_y.cols(), ", the product ", c.rows(),
+         "x", c.cols());
+  if constexpr (std::is_same_v<T, float>) {
+    if (float_products() == FloatProducts::gemm) {
+      const Eigen::Index k = ta == Trans::no ? a.cols() : a.rows();
+      if ((ta == Trans::no ? a.rows() : a.cols()) != c.rows() || (tb == Trans::no ? b.rows() : b.cols()) != k ||
+          (tb == Trans::no ? b.cols() : b.rows()) != c.cols())
+        fail("matmul_relu_backward: shapes do not fit (a ", a.rows(), "x", a.cols(), ", b ", b.rows(), "x", b.cols(),
+             ", c ", c.rows(), "x", c.cols(), ")");
+      const GemmEpilogue ep{nullptr, false, relu_y.data(), int(relu_y.outerStride())};
+      gemm(ta, tb, int(c.rows()), int(c.cols()), int(k), a.data(), int(a.outerStride()), b.data(),
+           int(b.outerStride()), c.data(), int(c.outerStride()), false, &ep);
+      return;
+    }
+  }
+  matmul<T>(ta, a, tb, b, c, false);
+  activation_backward<T>(Activation::ReLU, relu_y, c, c);
+}
+
 // y = relu?(w x + bias), bias one value per row of y.
 template <typename T>
 void affine(const ConstMatRef<T>& w, const T* bias, const ConstMatRef<T>& x, MatRef<T> y, bool relu_after) {

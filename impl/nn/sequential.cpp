@@ -250,6 +250,20 @@ void Sequential<T>::backward_impl(Workspace& ws, const ConstMatRef<T>& dy, MatRe
     MatRef<T> target_ref(target_block);
     MatRef<T>* out = first ? dx : &target_ref;
     if (auto* l = std::get_if<Linear<T>>(&layers_[i])) {
+      // Below a ReLU (whose output is this layer's input), that ReLU's backward is done in the
+      // same product, and the loop goes on below the ReLU: the buffer is the one the ReLU would
+      // have written in place, or the caller's dx when the ReLU is the first layer.
+      const bool relu_below = !first && std::holds_alternative<Activation>(layers_[i - 1]) &&
+                              std::get<Activation>(layers_[i - 1]) == Activation::ReLU;
+      if (relu_below) {
+        const auto x = in_buf->topLeftCorner(in_rows, batch);
+        MatRef<T>* below = (i - 1 == 0) ? dx : &target_ref;
+        if (below) l->backward_through_relu(x, g, *below);
+        else l->backward(x, g, nullptr);  // only the parameter gradients are asked for
+        current = target;
+        --i;  // the ReLU is done
+        continue;
+      }
       l->backward(in_buf->topLeftCorner(in_rows, batch), g, out);
     } else if (auto* c = std::get_if<Conv2d<T>>(&layers_[i])) {
       c->backward(g, out, ws.conv[i]);

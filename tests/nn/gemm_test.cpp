@@ -26,6 +26,7 @@ namespace rlrepro::nn {
 namespace {
 
 constexpr float kSentinel = -12345.678f;
+constexpr double kZero = 0.0;  // +0, compared by its bits
 
 struct Case {
   Trans ta, tb;
@@ -33,13 +34,14 @@ struct Case {
   int lda_pad, ldb_pad, ldc_pad;
   bool accumulate, use_bias, relu;
   int offset;  // elements by which A, B, C start past a 64-byte boundary
+  bool mask = false;  // the ReLU-backward mask in the epilogue (its own leading dimension m + 3)
 };
 
 std::string describe(const Case& c) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%c%c m=%d n=%d k=%d pads=(%d,%d,%d) acc=%d bias=%d relu=%d off=%d",
+  std::snprintf(buf, sizeof buf, "%c%c m=%d n=%d k=%d pads=(%d,%d,%d) acc=%d bias=%d relu=%d off=%d mask=%d",
                 c.ta == Trans::no ? 'N' : 'T', c.tb == Trans::no ? 'N' : 'T', c.m, c.n, c.k, c.lda_pad, c.ldb_pad,
-                c.ldc_pad, int(c.accumulate), int(c.use_bias), int(c.relu), c.offset);
+                c.ldc_pad, int(c.accumulate), int(c.use_bias), int(c.relu), c.offset, int(c.mask));
   return buf;
 }
 
@@ -87,11 +89,20 @@ std::string check(const Case& c, std::mt19937& rng) {
   for (int j = 0; j < c.n; ++j)
     for (int i = 0; i < c.m; ++i) C.p[i + size_t(j) * ldc] = U(rng);  // the padding stays sentinel
   for (auto& b : bias) b = U(rng);
+  // The mask: a third of it negative, some exact zeros (both signs) and NaNs, which must all give +0.
+  const int ldm = c.m + 3;
+  std::vector<float> mask(size_t(ldm) * c.n, kSentinel);
+  for (int j = 0; j < c.n; ++j)
+    for (int i = 0; i < c.m; ++i) {
+      const unsigned r = rng() % 12;
+      mask[i + size_t(j) * ldm] = r == 0 ? 0.f : r == 1 ? -0.f : r == 2 ? std::nanf("") : U(rng) + 0.5f;
+    }
+  auto kept = [&](int i, int j) { return !c.mask || mask[i + size_t(j) * ldm] > 0.f; };
   std::memcpy(C0.p, C.p, sizeof(float) * C.n);
   auto opA = [&](int i, int l) { return c.ta == Trans::no ? A.p[i + size_t(l) * lda] : A.p[l + size_t(i) * lda]; };
   auto opB = [&](int l, int j) { return c.tb == Trans::no ? B.p[l + size_t(j) * ldb] : B.p[j + size_t(l) * ldb]; };
-  const GemmEpilogue ep{c.use_bias ? bias.data() : nullptr, c.relu};
-  const GemmEpilogue* epp = (c.use_bias || c.relu) ? &ep : nullptr;
+  const GemmEpilogue ep{c.use_bias ? bias.data() : nullptr, c.relu, c.mask ? mask.data() : nullptr, ldm};
+  const GemmEpilogue* epp = (c.use_bias || c.relu || c.mask) ? &ep : nullptr;
   gemm(c.ta, c.tb, c.m, c.n, c.k, A.p, lda, B.p, ldb, C.p, ldc, c.accumulate, epp);
 
   const double eps = std::numeric_limits<float>::epsilon();
@@ -108,6 +119,12 @@ std::string check(const Case& c, std::mt19937& rng) {
       if (c.use_bias) s += bias[i], sabs += std::fabs(bias[i]);
       if (c.relu) s = s < 0 ? 0 : s;
       const double got = C.p[i + size_t(j) * ldc];
+      if (!kept(i, j)) {
+        if (std::memcmp(&got, &kZero, sizeof got) != 0)
+          return describe(c) + ": C(" + std::to_string(i) + "," + std::to_string(j) + ") = " + std::to_string(got) +
+                 " where the mask is not positive (expected +0)";
+        continue;
+      }
       if (!(std::fabs(got - s) <= 2.0 * (c.k + 2) * eps * sabs + 1e-30))
         return describe(c) + ": C(" + std::to_string(i) + "," + std::to_string(j) + ") = " + std::to_string(got) +
                ", double reference " + std::to_string(s);
@@ -120,6 +137,7 @@ std::string check(const Case& c, std::mt19937& rng) {
         for (int l = 0; l < c.k; ++l) v = std::fma(opA(i, l), opB(l, j), v);
         if (c.use_bias) v += bias[i];
         if (c.relu) v = v < 0.f ? 0.f : v;
+        if (!kept(i, j)) v = 0.f;
         if (std::memcmp(&v, &C.p[i + size_t(j) * ldc], 4) != 0)
           return describe(c) + ": C(" + std::to_string(i) + "," + std::to_string(j) +
                  ") differs from the sequential-fma order";
@@ -172,11 +190,13 @@ const Shape kLayerShapes[] = {
 TEST(Gemm, LayerShapesMatchTheDoubleReferenceAndTheSequentialFmaOrder) {
   std::mt19937 rng(12345);
   for (const Shape& s : kLayerShapes)
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < 6; ++variant) {
       Case c{tr(s.ta), tr(s.tb), s.m, s.n, s.k, 0, 0, 0, false, false, false, 0};
       if (variant == 1) c.use_bias = c.relu = true;
       if (variant == 2) c.accumulate = true, c.lda_pad = 3, c.ldb_pad = 1, c.ldc_pad = 5, c.offset = 1;
       if (variant == 3) c.accumulate = c.use_bias = c.relu = true, c.ldc_pad = 2, c.offset = 3;
+      if (variant == 4) c.mask = true;  // a ReLU's backward, as Sequential fuses it
+      if (variant == 5) c.mask = c.accumulate = c.use_bias = c.relu = true, c.ldc_pad = 1, c.offset = 2;
       const std::string why = check(c, rng);
       EXPECT_TRUE(why.empty()) << why;
     }
@@ -189,9 +209,10 @@ TEST(Gemm, EdgeAndDegenerateSizes) {
     for (int n : {1, 5, 6, 7, 11, 12, 13, 24, 25})
       for (int k : {1, 2, 7, 8, 9, 17})
         for (int t = 0; t < 4; ++t) {
-          const Case c{t & 1 ? Trans::yes : Trans::no, t & 2 ? Trans::yes : Trans::no, m, n, k, int(rng() % 3),
-                       int(rng() % 3), int(rng() % 3), bool(rng() & 1), bool(rng() & 1), bool(rng() & 1),
-                       int(rng() % 16)};
+          Case c{t & 1 ? Trans::yes : Trans::no, t & 2 ? Trans::yes : Trans::no, m, n, k, int(rng() % 3),
+                 int(rng() % 3), int(rng() % 3), bool(rng() & 1), bool(rng() & 1), bool(rng() & 1),
+                 int(rng() % 16)};
+          c.mask = rng() % 3 == 0;
           const std::string why = check(c, rng);
           ASSERT_TRUE(why.empty()) << why;
         }
@@ -200,7 +221,9 @@ TEST(Gemm, EdgeAndDegenerateSizes) {
       const Trans ta = t & 1 ? Trans::yes : Trans::no, tb = t & 2 ? Trans::yes : Trans::no;
       for (const Case& c : {Case{ta, tb, 1, s * 7, s * 5, 1, 2, 3, true, true, true, 1},       // m = 1
                             Case{ta, tb, s * 7, 1, s * 5, 0, 0, 0, false, true, false, 2},     // n = 1
-                            Case{ta, tb, s * 7, s * 3, 1, 2, 0, 1, true, false, true, 0}}) {  // k = 1
+                            Case{ta, tb, s * 7, s * 3, 1, 2, 0, 1, true, false, true, 0},    // k = 1
+                            Case{ta, tb, 1, s * 7, s * 5, 1, 2, 3, false, false, false, 1, true},  // masked
+                            Case{ta, tb, s * 7, s * 3, s * 2, 0, 1, 0, false, false, false, 3, true}}) {
         const std::string why = check(c, rng);
         ASSERT_TRUE(why.empty()) << why;
       }
@@ -208,7 +231,7 @@ TEST(Gemm, EdgeAndDegenerateSizes) {
   // k = 0: C = 0 (or unchanged), then the epilogue.
   for (bool acc : {false, true})
     for (bool ep : {false, true}) {
-      const std::string why = check({Trans::no, Trans::no, 9, 4, 0, 0, 0, 1, acc, ep, ep, 0}, rng);
+      const std::string why = check({Trans::no, Trans::no, 9, 4, 0, 0, 0, 1, acc, ep, ep, 0, ep}, rng);
       EXPECT_TRUE(why.empty()) << why;
     }
 }
@@ -222,6 +245,7 @@ TEST(Gemm, ShapesBeyondOneCacheBlock) {
     cases.push_back({ta, tb, 37, 29, 700, 1, 1, 1, true, true, true, 1});
     cases.push_back({ta, tb, 1, 70, 1000, 0, 3, 0, false, true, false, 0});
     cases.push_back({ta, tb, 300, 13, 513, 0, 0, 0, false, true, true, 0});
+    cases.push_back({ta, tb, 290, 70, 600, 0, 0, 0, false, false, false, 1, true});
   }
   cases.push_back({Trans::no, Trans::no, 600, 40, 70, 1, 0, 2, true, true, true, 0});
   cases.push_back({Trans::yes, Trans::yes, 520, 7, 260, 0, 0, 0, false, true, false, 1});
@@ -242,6 +266,7 @@ TEST(Gemm, RandomShapesStridesAndFlags) {
     if (it % 10 == 0) c.m = 1 + int(rng() % 3);
     if (it % 10 == 1) c.n = 1 + int(rng() % 3);
     if (it % 10 == 2) c.k = 1 + int(rng() % 3);
+    c.mask = it % 3 == 0;
     const std::string why = check(c, rng);
     ASSERT_TRUE(why.empty()) << why;
   }

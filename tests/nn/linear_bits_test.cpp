@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -227,6 +228,72 @@ TEST(NnLinearBits, SequentialForwardMatchesLayerByLayerDocumentedOrder) {
       }
     }
     EXPECT_TRUE(same_bits<float>(got, h)) << "variant " << variant;
+  }
+}
+
+TEST(NnLinearBits, SequentialBackwardMatchesLayerByLayerBackwardBitForBit) {
+  // Sequential fuses a ReLU's backward into the product of the Linear above it (the select in the
+  // GEMM's epilogue); here each layer's own backward() and activation_backward() run one after
+  // the other on the layer-by-layer forward's values, and every gradient must have the same bits:
+  // parameters' and the input's, for ReLU between layers, a ReLU as the first layer (its gradient
+  // then goes straight to dx, or is not computed when no dx is asked for), tanh and ReLU after
+  // ReLU (not fused below the first). The inputs are such that many units are inactive.
+  Rng rng(9);
+  for (int variant = 0; variant < 4; ++variant) {
+    for (bool want_dx : {true, false}) {
+      Sequential<float> net(7);
+      if (variant == 2) net.activation(Activation::ReLU);
+      net.linear(64).activation(Activation::ReLU).linear(40);
+      if (variant == 1) net.activation(Activation::Tanh).activation(Activation::ReLU);
+      if (variant == 3) net.activation(Activation::ReLU).activation(Activation::ReLU);
+      else net.activation(Activation::ReLU);
+      net.linear(3);
+      for (Eigen::Index i = 0; i < net.param_count(); ++i) net.params()(i) = float(rng.uniform(-0.5, 0.5));
+      const int batch = 37;
+      const Mat<float> x = random_matrix<float>(rng, 7, batch);
+      const Mat<float> dy = random_matrix<float>(rng, 3, batch);
+      auto ws = net.make_workspace(batch);
+      net.forward(x, ws);
+      net.zero_grad();
+      Mat<float> dx = Mat<float>::Constant(7, batch, 99.f);
+      if (want_dx) net.backward(ws, dy, dx);
+      else net.backward(ws, dy);
+
+      Sequential<float> ref = net;  // its own parameters and gradients, the same values
+      ref.zero_grad();
+      std::vector<Mat<float>> input_of(ref.layer_count());
+      Mat<float> h = x;
+      for (size_t i = 0; i < ref.layer_count(); ++i) {
+        input_of[i] = h;
+        if (const auto* l = std::get_if<Linear<float>>(&ref.layer(i))) {
+          Mat<float> next(l->out_features(), batch);
+          l->forward(h, next);
+          h = next;
+        } else {
+          activation_forward<float>(std::get<Activation>(ref.layer(i)), h);
+        }
+      }
+      Mat<float> g = dy;
+      for (size_t i = ref.layer_count(); i-- > 0;) {
+        Mat<float> below(input_of[i].rows(), batch);
+        if (auto* l = std::get_if<Linear<float>>(&ref.layer(i))) {
+          MatRef<float> out(below);
+          l->backward(input_of[i], g, &out);
+        } else {
+          const Mat<float> y = i + 1 < ref.layer_count() ? input_of[i + 1] : h;  // the activation's output
+          activation_backward<float>(std::get<Activation>(ref.layer(i)), y, g, below);
+        }
+        g = below;
+      }
+      EXPECT_TRUE(std::memcmp(net.grads().data(), ref.grads().data(), sizeof(float) * net.param_count()) == 0)
+          << "variant " << variant << " dx " << want_dx;
+      if (want_dx) EXPECT_TRUE(same_bits<float>(dx, g)) << "variant " << variant;
+      else EXPECT_TRUE((dx.array() == 99.f).all()) << "variant " << variant;
+      long zeros = 0;
+      for (Eigen::Index c = 0; c < batch; ++c)
+        for (Eigen::Index r = 0; r < 64; ++r) zeros += input_of[variant == 2 ? 3 : 2](r, c) == 0.f;
+      EXPECT_GT(zeros, 64 * batch / 5) << "variant " << variant << ": too few inactive units to test the mask";
+    }
   }
 }
 
