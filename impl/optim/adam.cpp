@@ -29,6 +29,67 @@ void Adam<T>::set_learning_rate(double lr) {
   config_.lr = lr;
 }
 
+namespace {
+
+template <typename T>
+struct AdamScalars {
+  T neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps, weight_decay;
+  bool decay, lerp_from_start;
+};
+
+// The float step in one pass over p, m, v and g instead of the three of the Eigen expressions in
+// Adam::step (m, then v, then p: each pass reloads what the one before stored). Same bits: per
+// element the same operations as those expressions compile to, and the same split as Eigen's
+// assignment to p (a scalar head up to p's 32-byte alignment, whole packets, a scalar tail), so
+// the same elements take Eigen's packet sqrt (its rsqrt estimate refined by a Newton step, see
+// Adam::step) and the same ones std::sqrt. (m and v are their own aligned storage, so Eigen's
+// passes over them have no head; their arithmetic has no sqrt, and its scalar and packet forms
+// compile to the same operations.) GCC contracts a * b + c into one fused multiply-add wherever it
+// can (-ffp-contract=fast, its default); which product it fuses decides the bits, so the fused
+// multiply-adds are written out here as it forms them in the Eigen expressions (read off their
+// disassembly, GCC 12, -O3 -march=native):
+//   g' = fma(wd, p, g)              m = fma(1 - beta1, g' - m, m)   or   g' - (g' - m)(beta1) fused
+//   v  = fma((1 - beta2) g', g', v beta2)                           p = fma(-step, m / (sqrt(v) / bc2 + eps), p)
+// Test: Adam.FloatOnePassStepHasTheBitsOfTheThreeEigenPasses (every head length, both forms).
+void adam_step_one_pass(float* p, float* m, float* v, const float* g, Eigen::Index n, const AdamScalars<float>& k) {
+  namespace ei = Eigen::internal;
+  using P = ei::packet_traits<float>::type;
+  constexpr Eigen::Index L = sizeof(P) / sizeof(float);
+  constexpr int kAlignment = sizeof(P);  // Eigen aligns a packet assignment's body to a whole packet
+  const float c1 = 1.f - k.one_minus_beta1;
+  auto scalar = [&](Eigen::Index i) {
+    const float gi = k.decay ? std::fma(k.weight_decay, p[i], g[i]) : g[i];
+    const float mi = k.lerp_from_start ? std::fma(k.one_minus_beta1, gi - m[i], m[i]) : std::fma(-(gi - m[i]), c1, gi);
+    const float vi = std::fma(k.one_minus_beta2 * gi, gi, v[i] * k.beta2);
+    m[i] = mi;
+    v[i] = vi;
+    p[i] = std::fma(k.neg_step_size, mi / (std::sqrt(vi) / k.bias_correction2_sqrt + k.eps), p[i]);
+  };
+  const Eigen::Index start = ei::first_aligned<kAlignment>(p, n);
+  const Eigen::Index end = start + (n - start) / L * L;
+  for (Eigen::Index i = 0; i < start; ++i) scalar(i);
+  const P nss = ei::pset1<P>(k.neg_step_size), bc2s = ei::pset1<P>(k.bias_correction2_sqrt),
+          omb1 = ei::pset1<P>(k.one_minus_beta1), b2 = ei::pset1<P>(k.beta2), omb2 = ei::pset1<P>(k.one_minus_beta2),
+          eps = ei::pset1<P>(k.eps), wd = ei::pset1<P>(k.weight_decay), pc1 = ei::pset1<P>(c1);
+  for (Eigen::Index i = start; i < end; i += L) {
+    const P pi = ei::ploadu<P>(p + i);
+    const P gi = k.decay ? ei::pmadd(wd, pi, ei::ploadu<P>(g + i)) : ei::ploadu<P>(g + i);
+    const P m0 = ei::ploadu<P>(m + i);
+    const P mi = k.lerp_from_start ? ei::pmadd(omb1, ei::psub(gi, m0), m0) : ei::pmadd(ei::pnegate(ei::psub(gi, m0)), pc1, gi);
+    const P vi = ei::pmadd(ei::pmul(omb2, gi), gi, ei::pmul(ei::ploadu<P>(v + i), b2));
+    ei::pstoreu(m + i, mi);
+    ei::pstoreu(v + i, vi);
+    ei::pstoreu(p + i, ei::pmadd(nss, ei::pdiv(mi, ei::padd(ei::pdiv(ei::psqrt(vi), bc2s), eps)), pi));
+  }
+  for (Eigen::Index i = end; i < n; ++i) scalar(i);
+}
+
+}  // namespace
+
+namespace detail {
+bool g_adam_three_passes = false;
+}
+
 template <typename T>
 void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   const Eigen::Index n = size();
@@ -61,6 +122,14 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   // included, stay IEEE), for float only: the networks' optimisers (flush_denormals.hpp says why
   // and what it changes); the double ones serve the gradient tests and keep IEEE subnormals.
   const ScopedFlushDenormals flush(std::is_same_v<T, float>);
+  if constexpr (std::is_same_v<T, float>) {
+    if (!detail::g_adam_three_passes) {
+      AdamScalars<float> k{neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps,
+                           weight_decay, decay, std::abs(one_minus_beta1) < 0.5f};
+      adam_step_one_pass(params.data(), exp_avg_.data(), exp_avg_sq_.data(), grads.data(), n, k);
+      return;
+    }
+  }
   auto p = params.array();
   auto m = exp_avg_.array();
   auto v = exp_avg_sq_.array();

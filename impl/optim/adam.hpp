@@ -47,6 +47,12 @@ class Adam final : public Optimizer<T> {
   Vector<T> exp_avg_sq_;
 };
 
+namespace detail {
+// Test hook (process-wide, not thread-safe): true runs the float step as the three Eigen
+// expressions it replaces (adam.cpp), so a test can compare the one-pass step with them bit for bit.
+extern bool g_adam_three_passes;
+}  // namespace detail
+
 extern template class Adam<float>;
 extern template class Adam<double>;
 

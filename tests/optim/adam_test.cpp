@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "core/error.hpp"
@@ -114,6 +116,50 @@ TEST(Adam, FloatAgreesWithDoubleReferenceToFloatPrecision) {
   }
   // Each step moves a parameter by at most about lr = 1e-2; float rounding of that is ~1e-9 per step.
   for (int i = 0; i < n; ++i) EXPECT_NEAR(p[i], p_ref[i], 1e-6) << i;
+}
+
+// The float step runs as one pass (adam.cpp); the three Eigen expressions it replaces are the
+// reference. Parameter vectors starting at every float offset from a 32-byte boundary (so every
+// scalar head length of Eigen's assignment to p), lengths that leave every tail, both lerp forms,
+// weight decay, and gradients spread over many magnitudes with exact zeros; p, m and v compared bit
+// for bit after every step.
+TEST(Adam, FloatOnePassStepHasTheBitsOfTheThreeEigenPasses) {
+  const AdamConfig configs[] = {AdamConfig{},
+                                AdamConfig{.lr = 3e-4, .beta1 = 0.9, .beta2 = 0.999, .eps = 1e-8, .weight_decay = 1e-2},
+                                AdamConfig{.lr = 0.05, .beta1 = 0.3, .beta2 = 0.9, .eps = 1e-3, .weight_decay = 0}};
+  Rng rng(17);
+  long compared = 0;
+  for (const AdamConfig& c : configs)
+    for (int offset = 0; offset < 8; ++offset)
+      for (int n : {1, 7, 8, 9, 23, 64, 100, 1031}) {
+        Eigen::Matrix<float, Eigen::Dynamic, 1> store_a(n + 16), store_b(n + 16);
+        for (Eigen::Index i = 0; i < store_a.size(); ++i) store_a[i] = store_b[i] = float(rng.normal(0.0, 1.0));
+        const auto start = [&](Eigen::Matrix<float, Eigen::Dynamic, 1>& s) {
+          const auto misalign = (reinterpret_cast<uintptr_t>(s.data()) / sizeof(float)) % 8;
+          return Eigen::Index((8 - misalign + offset) % 8);
+        };
+        auto pa = store_a.segment(start(store_a), n);
+        auto pb = store_b.segment(start(store_b), n);
+        ASSERT_EQ((reinterpret_cast<uintptr_t>(pa.data()) / sizeof(float)) % 8, size_t(offset));
+        Adam<float> one(n, c), three(n, c);
+        Vector<float> g(n);
+        for (int step = 0; step < 30; ++step) {
+          for (Eigen::Index i = 0; i < n; ++i) {
+            const unsigned r = rng.uniform_int(10);
+            g[i] = r == 0 ? 0.f : float(rng.normal(0.0, 1.0) * std::pow(10.0, rng.uniform(-8, 2)));
+          }
+          detail::g_adam_three_passes = false;
+          one.step(pa, g);
+          detail::g_adam_three_passes = true;
+          three.step(pb, g);
+          detail::g_adam_three_passes = false;
+          ASSERT_EQ(std::memcmp(pa.data(), pb.data(), sizeof(float) * n), 0) << "offset " << offset << " n " << n << " step " << step;
+          ASSERT_EQ(std::memcmp(one.exp_avg().data(), three.exp_avg().data(), sizeof(float) * n), 0);
+          ASSERT_EQ(std::memcmp(one.exp_avg_sq().data(), three.exp_avg_sq().data(), sizeof(float) * n), 0) << "offset " << offset << " n " << n << " step " << step << " config " << (&c - configs);
+          compared += n;
+        }
+      }
+  EXPECT_GT(compared, 500000);
 }
 
 TEST(Adam, RejectsBadHyperparametersAndSizes) {
