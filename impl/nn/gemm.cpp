@@ -712,15 +712,19 @@ void run_problem(const Problem& P, Plan plan) {
 int g_force_plan = -1;  // test hook, see gemm_force_plan_for_testing()
 
 // Rough cycle model used to pick the schedule (normal vs swapped). Constants measured on Zen 3
-// (per element for packing: the copies are L2/L3-bandwidth bound, not instruction bound).
+// (per element for packing: the copies are L2/L3-bandwidth bound, not instruction bound), but the
+// transposed C tiles' on the Zen 5 of issue 23: 8 x 8 register transposes per 8 columns, about
+// 300 cycles per 12-column tile each way. (At 50 per tile, the Zen 3 figure, the products of a
+// weight gradient, NT 256 x 256 x 256 accumulating, ran swapped at ~160 GFLOP/s where the normal
+// schedule reaches ~180, and so did the TN products of the critics' column subsets.)
 constexpr double kCycPerK = MRV * NR / 2.0;  // FMAs per k step / 2 FMA ports
 constexpr double kTileCost = 20;             // call, C load/store, epilogue, per tile and K block
-constexpr double kTransTileCost = 50;        // extra per transposed C store (and again per load)
+constexpr double kTransColCost = 25;         // extra per column of a transposed C store (and load)
 constexpr double kPackCost = 0.5;            // cycles per packed element (copy or transpose)
 
 double estimate(const Problem& P, Plan pl) {
   const double tm = (P.M + MR - 1) / MR, tn = (P.N + NR - 1) / NR, kb = (P.K + KC - 1) / KC;
-  const double trans = P.trans_c ? kTransTileCost * (P.accumulate || kb > 1 ? 2 : 1) : 0;
+  const double trans = P.trans_c ? kTransColCost * std::min(P.N, NR) * (P.accumulate || kb > 1 ? 2 : 1) : 0;
   double cyc = tm * tn * (P.K * kCycPerK + kb * (kTileCost + trans));
   if (!pl.direct_b) cyc += double(P.K) * P.N * kPackCost;
   if (!pl.direct_a) cyc += double(P.M) * P.K * kPackCost * ((P.N + NC - 1) / NC);
@@ -732,15 +736,17 @@ double estimate(const Problem& P, Plan pl) {
 //  - B' column-contiguous (op(B) col-major, broadcast kernel mode 1): the NR columns of a
 //    micro-panel are NR contiguous runs, as good as a packed panel -> always in place.
 //  - B' row-contiguous (op(B) stored transposed): in place reads NR floats per row from kc
-//    different rows (kc cache lines per micro-panel) -> only when reused by <= 2 row panels or
-//    small (fits in L1 either way).
+//    different rows (kc cache lines per micro-panel). On Zen 3 that lost to packing unless the
+//    panel was reused by <= 2 row panels or small; on the Zen 5 of issue 23 (48 KiB L1) it wins
+//    on every layer shape measured, by 3-10% at NT 256 x 256 x 256 and 64 x 64 x 100 (every
+//    schedule timed in one process, round-robin: the weight gradients dW = dY X^T of the SAC,
+//    Pendulum, MinAtar and TD3 shapes) -> always in place.
 //  - A' in place: unaligned A costs cache-line-split loads on every reuse (-20% at 256^3), so only
 //    when little reused (N <= 48: packing would cost > 10% there), small, or vector-aligned with
 //    lda close to M (then as good as packed, and the A copy is saved: +4% on NT 256^3).
 Plan choose_plan(const Problem& P) {
   const bool a_ok = P.A.rs == 1, b_ok = P.B.rs == 1 || P.B.cs == 1;
   if (g_force_plan >= 0) return Plan{a_ok && (g_force_plan & 1), b_ok && (g_force_plan & 2)};
-  const int panels_m = (P.M + MR - 1) / MR;
   Plan pl;
   // Vector-aligned and nearly contiguous (lda close to M, so no cache-set conflicts): every A
   // load is then as good as from a packed panel. (The plan only changes where operands are read
@@ -748,8 +754,7 @@ Plan choose_plan(const Problem& P) {
   const bool a_aligned = reinterpret_cast<uintptr_t>(P.A.p) % (sizeof(float) * V::L) == 0 &&
                          P.A.cs % V::L == 0 && P.A.cs <= P.M + 64;
   pl.direct_a = a_ok && (P.N <= 48 || double(P.M) * P.K <= 16384 || a_aligned);
-  pl.direct_b = (P.B.rs == 1) ||
-                (P.B.cs == 1 && (panels_m <= 2 || double(P.K) * P.N <= 16384));
+  pl.direct_b = b_ok;
   return pl;
 }
 
