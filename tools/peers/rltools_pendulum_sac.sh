@@ -51,6 +51,7 @@ seconds() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", b - a }'; }
 smaller() { awk -v a="$1" -v b="$2" 'BEGIN { print (a < b ? a : b) }'; }
 best_theirs=1000000
 best_ours=1000000
+ratios=""
 for r in $(seq 1 "$rounds"); do
   t0=$(now)
   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 "$work/rltools_pendulum_sac" > "$work/rltools.log" 2>&1
@@ -63,9 +64,16 @@ for r in $(seq 1 "$rounds"); do
   t2=$(now)
   theirs=$(seconds "$t0" "$t1")
   ours=$(seconds "$t1" "$t2")
-  echo "round $r: RLtools $theirs s, rlrepro $ours s"
+  ratio=$(awk -v t="$theirs" -v o="$ours" 'BEGIN { printf "%.3f", t / o }')
+  ratios="$ratios $ratio"
+  echo "round $r: RLtools $theirs s, rlrepro $ours s, RLtools / rlrepro = $ratio"
   best_theirs=$(smaller "$theirs" "$best_theirs")
   best_ours=$(smaller "$ours" "$best_ours")
 done
 awk -v r="$rounds" -v t="$best_theirs" -v o="$best_ours" \
   'BEGIN { printf "best of %d: RLtools %.3f s, rlrepro %.3f s, RLtools / rlrepro = %.2f\n", r, t, o, t / o }'
+# The two programs run one after the other, so a shared machine's load can favour either in a
+# round; the median of the rounds' own ratios is the second figure.
+echo "$ratios" | tr ' ' '\n' | sed '/^$/d' | sort -g |
+  awk '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
+         printf "median of the %d rounds\x27 RLtools / rlrepro: %.2f (min %.2f, max %.2f)\n", NR, m, v[1], v[NR] }'
