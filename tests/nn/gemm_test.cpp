@@ -3,8 +3,8 @@
 //    product (plus the accumulate and bias additions), times 2:
 //      |c - ref| <= 2 (k + 2) eps_f32 (sum_l |a_il b_lj| + |C_old| + |bias_i|)
 //  - the documented summation order (gemm.cpp): a sequential std::fma chain over l from C_old or
-//    0, then + bias, then ReLU, bit for bit (every path but m = 1 with column-major op(B), whose
-//    own order is documented there).
+//    0, then + bias, then ReLU, bit for bit; for m = 1 with column-major op(B), its own documented
+//    order (16 lane sums, a fixed tree, the tail), bit for bit.
 // Also: nothing outside the m x n block of C is written (sentinels in the leading-dimension
 // padding and around the buffers), repeated calls, other alignments and every forced schedule
 // give identical bits, ReLU keeps NaN, and threads get the same bits as one thread.
@@ -142,6 +142,22 @@ std::string check(const Case& c, std::mt19937& rng) {
           return describe(c) + ": C(" + std::to_string(i) + "," + std::to_string(j) +
                  ") differs from the sequential-fma order";
       }
+  if (simd && c.m == 1 && c.tb == Trans::no)  // the documented order of the m == 1 row (gemm.cpp)
+    for (int j = 0; j < c.n; ++j) {
+      const int k16 = c.k & ~15;
+      float lane[16] = {};
+      for (int l = 0; l < k16; ++l) lane[l % 16] = std::fma(opA(0, l), opB(l, j), lane[l % 16]);
+      float v[8];
+      for (int i = 0; i < 8; ++i) v[i] = lane[i] + lane[i + 8];
+      float d = ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
+      for (int l = k16; l < c.k; ++l) d = std::fma(opA(0, l), opB(l, j), d);
+      float out = (c.accumulate ? C0.p[size_t(j) * ldc] : 0.f) + d;
+      if (c.use_bias) out += bias[0];
+      if (c.relu) out = out < 0.f ? 0.f : out;
+      if (!kept(0, j)) out = 0.f;
+      if (std::memcmp(&out, &C.p[size_t(j) * ldc], 4) != 0)
+        return describe(c) + ": C(0," + std::to_string(j) + ") differs from the m = 1 row's documented order";
+    }
   if (!padding_intact(C, c, ldc) || !A.guards_intact() || !B.guards_intact())
     return describe(c) + ": wrote outside the m x n block of C (or into an operand)";
   auto rerun = [&](const float* a, const float* b, int offset, int plan) {
