@@ -44,16 +44,20 @@ void Linear<T>::forward_relu(const ConstMatRef<T>& x, MatRef<T> y) const {
 }
 
 template <typename T>
-void Linear<T>::backward(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T>* dx) {
+void Linear<T>::accumulate_parameter_gradients(const ConstMatRef<T>& x, const ConstMatRef<T>& dy) {
   matmul<T>(Trans::no, dy, Trans::yes, x, weight_grad, true);
   bias_grad += dy.rowwise().sum();
+}
+
+template <typename T>
+void Linear<T>::backward(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T>* dx) {
+  accumulate_parameter_gradients(x, dy);
   if (dx) matmul<T>(Trans::yes, weight, Trans::no, dy, *dx, false);
 }
 
 template <typename T>
 void Linear<T>::backward_through_relu(const ConstMatRef<T>& x, const ConstMatRef<T>& dy, MatRef<T> dx) {
-  matmul<T>(Trans::no, dy, Trans::yes, x, weight_grad, true);
-  bias_grad += dy.rowwise().sum();
+  accumulate_parameter_gradients(x, dy);
   // x is the ReLU's output: the layer's input.
   matmul_relu_backward<T>(Trans::yes, weight, Trans::no, dy, x, dx);
 }

@@ -40,6 +40,7 @@ class Linear {
   VecMap<T> bias{nullptr, 0}, bias_grad{nullptr, 0};
 
  private:
+  void accumulate_parameter_gradients(const ConstMatRef<T>& x, const ConstMatRef<T>& dy);  // dW, db
   int in_, out_;
 };
 

@@ -14,14 +14,22 @@
 
 namespace rlrepro::nn {
 
-// c = op(a) op(b), or c += op(a) op(b) when accumulate.
+// The depth k of c = op(a) op(b); throws Error (naming `who`) when the shapes do not fit.
 template <typename T>
-void matmul(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b, MatRef<T> c, bool accumulate) {
+Eigen::Index product_depth(const char* who, Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b,
+                           const MatRef<T>& c) {
   const Eigen::Index k = ta == Trans::no ? a.cols() : a.rows();
   if ((ta == Trans::no ? a.rows() : a.cols()) != c.rows() || (tb == Trans::no ? b.rows() : b.cols()) != k ||
       (tb == Trans::no ? b.cols() : b.rows()) != c.cols())
-    fail("matmul: shapes do not fit (a ", a.rows(), "x", a.cols(), ", b ", b.rows(), "x", b.cols(), ", c ", c.rows(), "x",
+    fail(who, ": shapes do not fit (a ", a.rows(), "x", a.cols(), ", b ", b.rows(), "x", b.cols(), ", c ", c.rows(), "x",
          c.cols(), ")");
+  return k;
+}
+
+// c = op(a) op(b), or c += op(a) op(b) when accumulate.
+template <typename T>
+void matmul(Trans ta, const ConstMatRef<T>& a, Trans tb, const ConstMatRef<T>& b, MatRef<T> c, bool accumulate) {
+  const Eigen::Index k = product_depth<T>("matmul", ta, a, tb, b, c);
   if constexpr (std::is_same_v<T, float>) {
     if (float_products() == FloatProducts::gemm) {
       gemm(ta, tb, int(c.rows()), int(c.cols()), int(k), a.data(), int(a.outerStride()), b.data(),
@@ -55,11 +63,7 @@ void matmul_relu_backward(Trans ta, const ConstMatRef<T>& a, Trans tb, const Con
          "x", c.cols());
   if constexpr (std::is_same_v<T, float>) {
     if (float_products() == FloatProducts::gemm) {
-      const Eigen::Index k = ta == Trans::no ? a.cols() : a.rows();
-      if ((ta == Trans::no ? a.rows() : a.cols()) != c.rows() || (tb == Trans::no ? b.rows() : b.cols()) != k ||
-          (tb == Trans::no ? b.cols() : b.rows()) != c.cols())
-        fail("matmul_relu_backward: shapes do not fit (a ", a.rows(), "x", a.cols(), ", b ", b.rows(), "x", b.cols(),
-             ", c ", c.rows(), "x", c.cols(), ")");
+      const Eigen::Index k = product_depth<T>("matmul_relu_backward", ta, a, tb, b, c);
       const GemmEpilogue ep{nullptr, false, relu_y.data(), int(relu_y.outerStride())};
       gemm(ta, tb, int(c.rows()), int(c.cols()), int(k), a.data(), int(a.outerStride()), b.data(),
            int(b.outerStride()), c.data(), int(c.outerStride()), false, &ep);
