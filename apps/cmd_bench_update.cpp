@@ -56,6 +56,25 @@ void print_result(const std::string& algo, const rlrepro::algos::UpdateBenchResu
       std::printf("  %c%c %5d x %5d x %5d  x%-2d %8.1f %6.2f %6.1f%%\n", g.shape.lhs_transposed ? 'T' : 'N',
                   g.shape.rhs_transposed ? 'T' : 'N', g.shape.m, g.shape.n, g.shape.k, g.count, g.gflops, g.gflops / peak,
                   100.0 * g.count * g.shape.flops() / r.flops_per_update);
+    if (!r.per_gemm.front().schedule_gflops.empty()) {
+      std::printf("the same shapes under each forced schedule of nn::gemm (GFLOP/s; p: bit 0 A read in place, bit 1 B "
+                  "in place, bit 2 swapped; a layout that forbids reading in place packs), round-robin with the "
+                  "chosen one:\n  %-20s %7s", "shape", "chosen");
+      for (int p = 0; p < 8; ++p) std::printf("   p=%d", p);
+      std::printf("  chosen/best\n");
+      for (const auto& g : r.per_gemm) {
+        char shape[32];
+        std::snprintf(shape, sizeof shape, "%c%c %dx%dx%d", g.shape.lhs_transposed ? 'T' : 'N',
+                      g.shape.rhs_transposed ? 'T' : 'N', g.shape.m, g.shape.n, g.shape.k);
+        std::printf("  %-20s %7.1f", shape, g.gflops);
+        double best = g.gflops;
+        for (double s : g.schedule_gflops) {
+          std::printf(" %6.1f", s);
+          best = std::max(best, s);
+        }
+        std::printf("  %5.2f\n", g.gflops / best);
+      }
+    }
   }
   if (r.eigen_updates_per_s > 0)
     std::printf("the same update on Eigen's product (in the same rounds): %.1f updates/s; ours/Eigen %.2f\n",
@@ -89,6 +108,9 @@ rlrepro::cli::CommandRegistrar reg("bench", 30, [](CLI::App& parent) {
   cmd->add_option("--per-gemm", a->opt.per_gemm_seconds,
                   "Also time each distinct GEMM shape of the update alone, this many seconds per shape")
       ->default_val(0.0);
+  cmd->add_flag("--schedules", a->opt.per_gemm_schedules,
+                "With --per-gemm: also under each of the GEMM's eight forced schedules (which operand is packed, "
+                "normal or swapped), to check the schedule it chooses");
   cmd->add_flag("--papers", a->papers,
                 "Every off-policy algorithm of the four papers with its registered settings (ignores --algo, --hidden, "
                 "--batch)");

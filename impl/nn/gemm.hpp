@@ -39,9 +39,10 @@ void gemm(Trans ta, Trans tb, int m, int n, int k, const float* A, int lda, cons
 const char* gemm_backend();
 
 namespace detail {
-// Test hook (process-wide, not thread-safe): -1 = automatic (default); 0..7 forces bit0 = A read
-// in place, bit1 = B read in place (where the layout allows it), bit2 = swapped schedule, so tests
-// can run every code path on every shape. Results must be bit-identical for all settings.
+// Test and benchmark hook (process-wide, not thread-safe): -1 = automatic (default); 0..7 forces
+// bit0 = A read in place, bit1 = B read in place (where the layout allows it), bit2 = swapped
+// schedule, so tests can run every code path on every shape, and `bench update --per-gemm S
+// --schedules` can time them. Results must be bit-identical for all settings.
 void gemm_force_plan_for_testing(int plan);
 }  // namespace detail
 

@@ -26,5 +26,28 @@ TEST(UpdateBench, EachLearnersListedGemmsAreTheProductsItsUpdatePerforms) {
   }
 }
 
+TEST(UpdateBench, PerGemmListsEachDistinctShapeOnceAndTimesEveryForcedScheduleWhenAsked) {
+  for (bool schedules : {false, true}) {
+    algos::UpdateBenchOptions opt;
+    opt.fill = 600;
+    opt.warmup_updates = 2;
+    opt.seconds = 0.05;
+    opt.per_gemm_seconds = 0.01;
+    opt.per_gemm_schedules = schedules;
+    const algos::UpdateBenchResult r = bench_registered_update("sac", {}, opt);
+    ASSERT_FALSE(r.per_gemm.empty());
+    int calls = 0;
+    for (size_t i = 0; i < r.per_gemm.size(); ++i) {
+      const auto& g = r.per_gemm[i];
+      calls += g.count;
+      EXPECT_GT(g.gflops, 0.0);
+      for (size_t j = 0; j < i; ++j) EXPECT_FALSE(r.per_gemm[j].shape == g.shape) << "shape listed twice";
+      ASSERT_EQ(g.schedule_gflops.size(), schedules ? 8u : 0u);
+      for (double s : g.schedule_gflops) EXPECT_GT(s, 0.0);
+    }
+    EXPECT_EQ(calls, r.gemm_count);
+  }
+}
+
 }  // namespace
 }  // namespace rlrepro

@@ -58,9 +58,12 @@ struct GemmBench {
   void run_once() {
     for (auto& op : ops) run(op);
   }
-  // Each distinct shape alone, repeated on its own operands (warm caches: an upper bound for it).
-  std::vector<GemmShapeRate> per_shape(double seconds) {
+  // Each distinct shape alone, repeated on its own operands (warm caches: an upper bound for it);
+  // with `schedules`, round by round under the chosen schedule and each of the eight forced ones
+  // (variant v runs plan v - 1 of nn::detail::gemm_force_plan_for_testing, -1 = the chosen one).
+  std::vector<GemmShapeRate> per_shape(double seconds, bool schedules) {
     std::vector<GemmShapeRate> out;
+    const int variants = schedules ? 9 : 1;
     for (auto& op : ops) {
       const auto& g = op.shape;
       auto it = std::find_if(out.begin(), out.end(), [&](const GemmShapeRate& r) { return r.shape == g; });
@@ -68,17 +71,22 @@ struct GemmBench {
         ++it->count;
         continue;
       }
-      double best = 1e300;
-      for (int round = 0; round < 3; ++round) {
-        int64_t n = 0;
-        const auto t0 = Clock::now();
-        do {
-          run(op);
-          ++n;
-        } while (seconds_since(t0) < seconds / 3);
-        best = std::min(best, seconds_since(t0) / double(n));
-      }
-      out.push_back({g, 1, g.flops() / best / 1e9});
+      std::vector<double> best(variants, 1e300);
+      for (int round = 0; round < 3; ++round)
+        for (int v = 0; v < variants; ++v) {
+          nn::detail::gemm_force_plan_for_testing(v - 1);
+          int64_t n = 0;
+          const auto t0 = Clock::now();
+          do {
+            run(op);
+            ++n;
+          } while (seconds_since(t0) < seconds / (3 * variants));
+          best[v] = std::min(best[v], seconds_since(t0) / double(n));
+        }
+      nn::detail::gemm_force_plan_for_testing(-1);
+      GemmShapeRate r{g, 1, g.flops() / best[0] / 1e9, {}};
+      for (int v = 1; v < variants; ++v) r.schedule_gflops.push_back(g.flops() / best[v] / 1e9);
+      out.push_back(std::move(r));
     }
     return out;
   }
@@ -180,7 +188,7 @@ UpdateBenchResult bench_update(const AgentFactory& make_agent, const UpdateBench
     r.in_update_gemm_gflops = tally.seconds > 0 ? tally.flops / tally.seconds / 1e9 : 0;
     r.in_update_gemm_flops_per_update = tally.flops / double(n);
   }
-  if (costed && o.per_gemm_seconds > 0) r.per_gemm = gemm.per_shape(o.per_gemm_seconds);
+  if (costed && o.per_gemm_seconds > 0) r.per_gemm = gemm.per_shape(o.per_gemm_seconds, o.per_gemm_schedules);
   r.updates_per_s = 1.0 / best_update_s;
   if (o.compare_eigen) r.eigen_updates_per_s = 1.0 / best_eigen_s;
   r.updates_per_cpu_s = 1.0 / best_update_cpu;

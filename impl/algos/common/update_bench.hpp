@@ -20,7 +20,11 @@ namespace rlrepro::algos {
 struct GemmShapeRate {
   GemmShape shape;
   int count = 0;
-  double gflops = 0;
+  double gflops = 0;  // on the schedule nn::gemm chooses
+  // With UpdateBenchOptions::per_gemm_schedules: the rate under each forced schedule p (nn/gemm.hpp's
+  // plan hook: bit 0 A read in place, bit 1 B read in place, bit 2 swapped), timed round-robin with
+  // the chosen one so that all nine see the same load; empty otherwise.
+  std::vector<double> schedule_gflops;
 };
 
 struct UpdateBenchResult {
@@ -62,6 +66,7 @@ struct UpdateBenchOptions {
   uint64_t seed = 0;
   bool compare_eigen = false;   // also time the update on Eigen's product (the speed-up of our GEMM)
   double per_gemm_seconds = 0;  // > 0: also time each distinct GEMM shape alone, this long in all per shape
+  bool per_gemm_schedules = false;  // and under each of the GEMM's eight forced schedules (same time in all)
 };
 
 using AgentFactory = std::function<std::unique_ptr<Agent>(const Space& obs, const Space& act)>;
