@@ -31,9 +31,8 @@ void Adam<T>::set_learning_rate(double lr) {
 
 namespace {
 
-template <typename T>
-struct AdamScalars {
-  T neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps, weight_decay;
+struct AdamFloatScalars {
+  float neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps, weight_decay;
   bool decay, lerp_from_start;
 };
 
@@ -48,10 +47,10 @@ struct AdamScalars {
 // can (-ffp-contract=fast, its default); which product it fuses decides the bits, so the fused
 // multiply-adds are written out here as it forms them in the Eigen expressions (read off their
 // disassembly, GCC 12, -O3 -march=native):
-//   g' = fma(wd, p, g)              m = fma(1 - beta1, g' - m, m)   or   g' - (g' - m)(beta1) fused
+//   g' = fma(wd, p, g)              m = fma(1 - beta1, g' - m, m)   or   fma(-(g' - m), 1 - (1 - beta1), g')
 //   v  = fma((1 - beta2) g', g', v beta2)                           p = fma(-step, m / (sqrt(v) / bc2 + eps), p)
 // Test: Adam.FloatOnePassStepHasTheBitsOfTheThreeEigenPasses (every head length, both forms).
-void adam_step_one_pass(float* p, float* m, float* v, const float* g, Eigen::Index n, const AdamScalars<float>& k) {
+void adam_step_one_pass(float* p, float* m, float* v, const float* g, Eigen::Index n, const AdamFloatScalars& k) {
   namespace ei = Eigen::internal;
   using P = ei::packet_traits<float>::type;
   constexpr Eigen::Index L = sizeof(P) / sizeof(float);
@@ -124,8 +123,8 @@ void Adam<T>::step(VectorRef<T> params, const ConstVectorRef<T>& grads) {
   const ScopedFlushDenormals flush(std::is_same_v<T, float>);
   if constexpr (std::is_same_v<T, float>) {
     if (!detail::g_adam_three_passes) {
-      AdamScalars<float> k{neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps,
-                           weight_decay, decay, std::abs(one_minus_beta1) < 0.5f};
+      const AdamFloatScalars k{neg_step_size, bias_correction2_sqrt, one_minus_beta1, beta2, one_minus_beta2, eps,
+                               weight_decay, decay, std::abs(one_minus_beta1) < 0.5f};
       adam_step_one_pass(params.data(), exp_avg_.data(), exp_avg_sq_.data(), grads.data(), n, k);
       return;
     }
